@@ -318,4 +318,23 @@ TEST_F(ToolTest, InfoAndBenchReportTheTree) {
     EXPECT_NE(bench.err.find("Mrays/s"), std::string::npos);  // the table moves to stderr with --json
 }
 
+// kdtrav verify: every variant clean on the test mesh, and the per-variant table (the
+// counts) the same whether one thread or two check the rays.
+TEST_F(ToolTest, VerifyIsCleanAndIndependentOfThreads) {
+    const std::string mesh = quoted(write_mesh());
+    const ToolRun one = run("verify " + mesh + " --rays 256 --seed 7 --threads 1");
+    if (one.err.find("without the exact oracle") != std::string::npos) GTEST_SKIP() << "built without the oracle";
+    ASSERT_EQ(one.status, 0) << one.out << one.err;
+    EXPECT_NE(one.out.find("no violations"), std::string::npos) << one.out;
+    const ToolRun two = run("verify " + mesh + " --rays 256 --seed 7 --threads 2");
+    ASSERT_EQ(two.status, 0) << two.out << two.err;
+    const auto table = [](const std::string& out) {  // from the header row to the RC line
+        const std::size_t from = out.find("\nvariant "), to = out.find("RC (builder)");
+        return from < to && to != std::string::npos ? out.substr(from, to - from) : std::string();
+    };
+    EXPECT_FALSE(table(one.out).empty()) << one.out;
+    EXPECT_EQ(table(one.out), table(two.out));
+    EXPECT_NE(one.out.find("recursive-direction"), std::string::npos);
+}
+
 }  // namespace

@@ -26,7 +26,8 @@ add_executable(kdtrav_tool
   ${KDTRAV_TOOL_COMMANDS}
 )
 target_include_directories(kdtrav_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kdtrav_tool PRIVATE kdtrav_support kdtrav_embree_peer)
+find_package(Threads REQUIRED)  # `kdtrav verify --threads`
+target_link_libraries(kdtrav_tool PRIVATE kdtrav_support kdtrav_embree_peer Threads::Threads)
 target_compile_options(kdtrav_tool PRIVATE -Wall -Wextra -Werror)
 # `build/kdtrav`, not `build/tools/kdtrav`.
 set_target_properties(kdtrav_tool PROPERTIES OUTPUT_NAME kdtrav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,11 +1,14 @@
 // kdtrav verify: random and adversarial rays on a real mesh, every answer judged by the
 // exact oracle against the robustness contract (docs/verification.md).
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "args.hpp"
@@ -99,33 +102,68 @@ Ray make_ray(std::size_t i, Random& rng, const support::BuiltScene& scene) {
     }
 }
 
+// Checks the rays on `threads` threads, each a contiguous share, and merges the tallies
+// in ray order (so the violations listed first are the same for any thread count). The
+// checker is immutable once built and every ray gets its own oracle context, so the
+// threads share nothing but a counter for the progress bar.
+template <class List>
+std::vector<verify::Tally> check_rays(const verify::Checker<List>& checker, const std::vector<Ray>& rays,
+                                      std::size_t variant_count, std::size_t threads) {
+    threads = std::max<std::size_t>(1, std::min(threads, rays.size()));
+    std::vector<std::vector<verify::Tally>> shares(threads, std::vector<verify::Tally>(variant_count));
+    std::atomic<std::size_t> done{0};
+    std::vector<std::thread> workers;
+    for (std::size_t w = 0; w < threads; ++w)
+        workers.emplace_back([&, w] {
+            for (std::size_t i = rays.size() * w / threads; i < rays.size() * (w + 1) / threads; ++i) {
+                checker.check_ray_each(rays[i], shares[w]);
+                done.fetch_add(1, std::memory_order_relaxed);
+            }
+        });
+    {
+        support::Progress progress("checking rays");
+        while (done.load() < rays.size()) {
+            progress.update(static_cast<double>(done.load()) / static_cast<double>(rays.size()));
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        progress.update(1.0);
+    }
+    for (auto& worker : workers) worker.join();
+    std::vector<verify::Tally> merged(variant_count);
+    for (const auto& share : shares)
+        for (std::size_t v = 0; v < variant_count; ++v) merged[v].add(share[v]);
+    return merged;
+}
+
 template <class List>
 int verify_with(const support::Mesh& mesh, const std::string& mesh_arg, std::size_t ray_count, std::uint64_t seed,
-                const std::string& variant_arg) {
-    const auto start = std::chrono::steady_clock::now();
+                std::size_t threads, const std::string& variant_arg) {
+    using Clock = std::chrono::steady_clock;
+    const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    const auto start = Clock::now();
     const verify::Checker<List> checker(mesh.triangles);
     if (!checker.built()) throw Failure(mesh.name + ": " + checker.build_error());
     const auto names = verify::Checker<List>::variant_names();
     std::cout << "verify: " << mesh.name << ", " << count(mesh.triangles.size()) << " triangles, "
               << count(checker.scene().tree().nodes.size()) << " nodes, depth " << checker.scene().tree().depth
-              << "; " << names.size() << " variant(s), " << count(ray_count) << " rays, seed " << seed << "\n";
+              << "; " << names.size() << " variant(s), " << count(ray_count) << " rays, seed " << seed << ", " << threads
+              << " thread(s)\n";
 
+    const double build_seconds = since(start);
+    const auto tree_start = Clock::now();
     verify::Tally builder;
     {
         support::Progress progress("checking references (RC)");
         checker.check_tree(builder);
         progress.update(1.0);
     }
-    std::vector<verify::Tally> per_variant(names.size());
+    const double tree_seconds = since(tree_start);
+    const auto rays_start = Clock::now();
+    std::vector<Ray> rays;  // made up front, in order, so a seed names the same rays for any thread count
     Random rng(seed);
-    {
-        support::Progress progress("checking rays");
-        for (std::size_t i = 0; i < ray_count; ++i) {
-            checker.check_ray_each(make_ray(i, rng, checker.scene()), per_variant);
-            progress.update(static_cast<double>(i + 1) / static_cast<double>(ray_count));
-        }
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t i = 0; i < ray_count; ++i) rays.push_back(make_ray(i, rng, checker.scene()));
+    const std::vector<verify::Tally> per_variant = check_rays(checker, rays, names.size(), threads);
+    const double ray_seconds = since(rays_start);
 
     using verify::Property;
     const Property shown[] = {Property::SC, Property::PC, Property::D, Property::T, Property::AH, Property::BR};
@@ -145,8 +183,10 @@ int verify_with(const support::Mesh& mesh, const std::string& mesh_arg, std::siz
     std::cout << "RC (builder): " << count(builder.checked[static_cast<int>(Property::RC)]) << " leaf/triangle pairs, "
               << count(builder.violated[static_cast<int>(Property::RC)]) << " violations; PR: "
               << count(builder.violated[static_cast<int>(Property::PR)]) << " refusals\n";
-    std::cout << "queries count closest-hit and any-hit runs of each ray (T is checked for both); " << fixed(seconds, 1)
-              << " s\n";
+    std::cout << "queries count closest-hit and any-hit runs of each ray (T is checked for both)\n"
+              << "wall time: build and prepare " << fixed(build_seconds, 1) << " s, RC and PR " << fixed(tree_seconds, 1)
+              << " s, rays " << fixed(ray_seconds, 1) << " s (" << fixed(1e3 * ray_seconds / ray_count, 2)
+              << " ms per ray, all variants)\n";
     if (violations == 0) {
         std::cout << "no violations\n";
         return kExitOk;
@@ -172,7 +212,8 @@ int cmd_verify(const std::vector<std::string>& args) {
         "Check every variant against the robustness contract with the exact oracle on a mesh.",
         {{"--variant", "", "NAME|all", "variant to check (default: all)"},
          {"--rays", "", "N", "number of rays (default 2000)"},
-         {"--seed", "", "S", "seed of the ray generator (default 1)"}},
+         {"--seed", "", "S", "seed of the ray generator (default 1)"},
+         {"--threads", "", "N", "threads checking rays (default: one per core); the result does not depend on it"}},
         "Rays: uniform, through vertices, along edges, axis-aligned with signed zeros, from split planes,\n"
         "and every 64th ray malformed (NaN, zero direction, tmin > tmax).\n"
         "Properties (docs/verification.md): SC segment coverage, RC reference completeness, PC primitive\n"
@@ -189,11 +230,13 @@ int cmd_verify(const std::vector<std::string>& args) {
     const std::size_t rays = parsed.integer("--rays", 2000, 1, 100000000);
     const std::uint64_t seed = parsed.integer("--seed", 1, 0, ~std::uint64_t{0});
     const std::string variant = parsed.string_or("--variant", "all");
+    const std::size_t threads =
+        parsed.integer("--threads", std::max(1u, std::thread::hardware_concurrency()), 1, 256);
     const support::Mesh mesh = load_input_mesh(mesh_arg);
-    if (variant == "all") return verify_with<Variants>(mesh, mesh_arg, rays, seed, variant);
+    if (variant == "all") return verify_with<Variants>(mesh, mesh_arg, rays, seed, threads, variant);
     int status = kExitOk;
     if (!with_variant(variant, [&]<class V>() {
-            status = verify_with<VariantList<V>>(mesh, mesh_arg, rays, seed, variant);
+            status = verify_with<VariantList<V>>(mesh, mesh_arg, rays, seed, threads, variant);
         }))
         throw UsageError("--variant: no variant named '" + variant + "' (see kdtrav variants)");
     return status;

@@ -355,11 +355,19 @@ struct Judge {
         if (!covered || reach < need.hi) gap(q, reach, need.hi, covered, false, query);
     }
 
+    // Linear in the number of tests: a brute-force run on a real mesh hands every one of
+    // its ~10^6 triangles over, twice per ray, and sorting those dominated `kdtrav verify`.
     bool tests_everything(const QueryRecord& q) const {
-        std::vector<std::uint32_t> tested = q.tested;
-        std::sort(tested.begin(), tested.end());
-        tested.erase(std::unique(tested.begin(), tested.end()), tested.end());
-        return tested.size() == tree.triangles().size();
+        const std::size_t n = tree.triangles().size();
+        if (q.tested.size() < n) return false;  // the common case, every tree variant
+        std::vector<bool> seen(n);
+        std::size_t distinct = 0;
+        for (const std::uint32_t prim : q.tested)
+            if (prim < n && !seen[prim]) {
+                seen[prim] = true;
+                ++distinct;
+            }
+        return distinct == n;
     }
 
     void gap(const QueryRecord& q, const Rational& from, const Rational& to, bool from_covered, bool to_covered,
@@ -377,10 +385,17 @@ struct Judge {
     void primitives(const QueryRecord& q, float t_stop, const char* query) {
         if (!mask.has(Property::PC)) return;
         tally.check(Property::PC);
-        std::vector<std::uint32_t> tested = q.tested;
-        std::sort(tested.begin(), tested.end());
-        for (const std::uint32_t prim : memo.touched_up_to(t_stop)) {
-            if (std::binary_search(tested.begin(), tested.end(), prim)) continue;
+        // One pass over the tests, marking the (few, sorted) touched triangles: linear in
+        // the tests, so a brute-force run over a whole mesh costs no sort.
+        const std::vector<std::uint32_t>& touched = memo.touched_up_to(t_stop);
+        std::vector<bool> was_tested(touched.size());
+        for (const std::uint32_t prim : q.tested) {
+            const auto it = std::lower_bound(touched.begin(), touched.end(), prim);
+            if (it != touched.end() && *it == prim) was_tested[static_cast<std::size_t>(it - touched.begin())] = true;
+        }
+        for (std::size_t k = 0; k < touched.size(); ++k) {
+            if (was_tested[k]) continue;
+            const std::uint32_t prim = touched[k];
             const auto contact = oracle::first_contact(memo.segment(t_stop), tree.triangles()[prim]);
             tally.violate(Property::PC, run.name,
                           where(query) + ": answer " + hit_text(q.hit) + "; triangle " + std::to_string(prim) +
