@@ -15,6 +15,7 @@
 #include <span>
 
 #include "kdtrav/fixed_stack.hpp"
+#include "kdtrav/stack_preparation.hpp"
 #include "kdtrav/stack_entry.hpp"
 #include "kdtrav/traversal_common.hpp"
 
@@ -30,20 +31,10 @@ struct DirectionOrder {
 };
 
 template <class Order, class Entries, std::uint32_t StackCapacity>
-struct StackTraversal {
-    struct Data {
-        TreeView tree;
-    };
+struct StackTraversal : StackPreparation<StackCapacity> {
+    using typename StackPreparation<StackCapacity>::Data;
     using Entry = typename Entries::Entry;
     static constexpr std::size_t stack_bytes = sizeof(Entry) * StackCapacity;
-
-    static std::size_t aux_bytes(const TreeView&) { return 0; }
-    static Status prepare(const TreeView& tree, std::span<std::byte>, Data& out) {
-        if (tree.depth > StackCapacity) return Status::stack_too_small;
-        out.tree = tree;
-        return Status::ok;
-    }
-    static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {

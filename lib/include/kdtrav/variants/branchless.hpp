@@ -27,27 +27,17 @@
 #include <span>
 
 #include "kdtrav/stack_entry.hpp"
+#include "kdtrav/stack_preparation.hpp"
 #include "kdtrav/traversal_common.hpp"
 
 namespace kdtrav {
 
 template <std::uint32_t StackCapacity = kMaxTreeDepth, class Entries = ThreeValueEntries>
-struct BranchlessT {
+struct BranchlessT : StackPreparation<StackCapacity> {
     static constexpr const char* name = Entries::two_values ? "branchless-2v" : "branchless";
-
-    struct Data {
-        TreeView tree;
-    };
+    using typename StackPreparation<StackCapacity>::Data;
     using Entry = typename Entries::Entry;
     static constexpr std::size_t stack_bytes = sizeof(Entry) * (StackCapacity + 1);
-
-    static std::size_t aux_bytes(const TreeView&) { return 0; }
-    static Status prepare(const TreeView& tree, std::span<std::byte>, Data& out) {
-        if (tree.depth > StackCapacity) return Status::stack_too_small;
-        out.tree = tree;
-        return Status::ok;
-    }
-    static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {

@@ -53,17 +53,16 @@
 #include <span>
 
 #include "kdtrav/point_bounds.hpp"
+#include "kdtrav/stack_preparation.hpp"
 #include "kdtrav/traversal_common.hpp"
 
 namespace kdtrav {
 
 template <std::uint32_t StackCapacity = kMaxTreeDepth>
-struct RecursiveHavranT {
+struct RecursiveHavranT : StackPreparation<StackCapacity> {
     static constexpr const char* name = "recursive-havran";
+    using typename StackPreparation<StackCapacity>::Data;
 
-    struct Data {
-        TreeView tree;
-    };
     // A point of the ray at a split plane (or the query's entry or exit point).
     struct Record {
         std::uint32_t node;  // the far child entered from this point (unused in record 0)
@@ -73,14 +72,6 @@ struct RecursiveHavranT {
     };
     static_assert(sizeof(Record) == 36, "node, two distances, two corners");
     static constexpr std::size_t stack_bytes = sizeof(Record) * (StackCapacity + 2);
-
-    static std::size_t aux_bytes(const TreeView&) { return 0; }
-    static Status prepare(const TreeView& tree, std::span<std::byte>, Data& out) {
-        if (tree.depth > StackCapacity) return Status::stack_too_small;
-        out.tree = tree;
-        return Status::ok;
-    }
-    static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
