@@ -452,19 +452,44 @@ TYPED_TEST(Traversal, WatertightClosedMeshes) {
     expect_watertight<TypeParam>(0x1p-40f, {0, 0, 0});
 }
 
-// Known failure, kept as a regression test (disabled until the triangle test is fixed):
-// intersect() in triangle.hpp computes the edge functions (products of two coordinate
-// differences) and scaled_t (products of three) in float. Beyond about 2^42.7 scaled_t
-// overflows to +inf (such hits are now rejected, so the ray misses); beyond about 2^64
-// the edge functions overflow too; below about 2^-50 t underflows to 0 (a hit at the
-// wrong distance, lost when tmin > 0), and below about 2^-63 the edge functions do, so
-// every ray misses. The contract (DESIGN.md section 4) covers triangles 1e-30 and 1e30
-// in size; the builder accepts coordinates up to 2^100.
+// Found failing, fixed in the library: intersect() in triangle.hpp used to compute the
+// edge functions (products of two coordinate differences) and scaled_t (products of
+// three) in float. Beyond about 2^42.7 scaled_t overflowed to +inf (the ray missed);
+// beyond about 2^64 the edge functions overflowed too; below about 2^-50 t underflowed
+// to 0, and below about 2^-63 the edge functions did, so every ray missed. It now
+// evaluates them in double after the float shear. The contract (DESIGN.md section 4)
+// covers triangles 1e-30 and 1e30 in size; the builder accepts coordinates up to 2^100.
 TYPED_TEST(Traversal, Regression_WatertightAtExtremeScales) {
     expect_watertight<TypeParam>(1e30f, {0, 0, 0});
     expect_watertight<TypeParam>(1e-30f, {0, 0, 0});
     expect_watertight<TypeParam>(0x1p45f, {0, 0, 0});
     expect_watertight<TypeParam>(0x1p-55f, {0, 0, 0});
+}
+
+// The documented answer for a hit no float can report (docs/robustness.md section 9): a
+// square at z = 2^100 seen along +z with direction 2^-40 is hit at exactly t = 2^140 >
+// FLT_MAX, and every variant answers a miss at tmax, for both queries. With direction
+// 2^-27 the hit is at t = 2^127, below FLT_MAX, and must be found: the boundary case.
+TYPED_TEST(Traversal, HitBeyondFloatMaxIsAMiss) {
+    using V = TypeParam;
+    const float z = 0x1p100f, s = 0x1p99f;
+    const test::TestTree t = test::build_test_tree(
+        {Triangle{{-s, -s, z}, {s, -s, z}, {s, s, z}}, Triangle{{-s, -s, z}, {s, s, z}, {-s, s, z}}});
+    ASSERT_TRUE(t.ok());
+    PreparedVariant<V> prepared(t.tree());
+    ASSERT_EQ(prepared.status, Status::ok);
+    for (const float dz : {0x1p-40f, 0x1p-27f}) {
+        const Ray ray{{0x1p-3f, 0x1p-4f, 0}, {0, 0, dz}, 0.0f, kInf};
+        const bool reportable = dz == 0x1p-27f;
+        for (int query = 0; query < 2; ++query) {
+            TriangleIntersector isect(t.triangles, ray);
+            NullObserver observer;
+            const Hit h = query == 0 ? V::template trace<Query::closest_hit>(prepared.data, ray, isect, observer)
+                                     : V::template trace<Query::any_hit>(prepared.data, ray, isect, observer);
+            EXPECT_EQ(h.found(), reportable) << V::name << " query " << query << ": " << test::describe(ray);
+            EXPECT_EQ(bits(h.t), bits(reportable ? 0x1p127f : kInf)) << V::name << " query " << query;
+        }
+    }
 }
 
 // Found by AgreesWithBruteForceOnStandardScenes (scene boxes_25/deep, ray 1233): the
