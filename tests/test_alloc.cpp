@@ -18,6 +18,7 @@
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/alloc_counter.hpp"
 #include "support/scenes.hpp"
+#include "support/variant_types.hpp"
 
 namespace kdtrav {
 namespace {
@@ -172,25 +173,9 @@ TEST(ZeroAllocation, BuildRejectingInput) {
     EXPECT_EQ(r.status, Status::invalid_triangle);
 }
 
-template <class List>
-struct GtestTypes;
-template <class... Vs>
-struct GtestTypes<VariantList<Vs...>> {
-    using type = ::testing::Types<Vs...>;
-};
-struct VariantName {
-    template <class V>
-    static std::string GetName(int) {
-        std::string s = V::name;
-        for (char& ch : s)
-            if (ch == '-') ch = '_';
-        return s;
-    }
-};
-
 template <class V>
 class ZeroAllocationTraversal : public ::testing::Test {};
-TYPED_TEST_SUITE(ZeroAllocationTraversal, GtestTypes<Variants>::type, VariantName);
+TYPED_TEST_SUITE(ZeroAllocationTraversal, test::GTestTypes<Variants>::type, test::VariantTestName);
 
 TYPED_TEST(ZeroAllocationTraversal, PrepareAndTrace) {
     using V = TypeParam;

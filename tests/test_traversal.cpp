@@ -24,6 +24,7 @@
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/scenes.hpp"
+#include "support/variant_types.hpp"
 
 namespace kdtrav {
 namespace {
@@ -291,26 +292,9 @@ void expect_agreement(const Case& c) {
 // ---------------------------------------------------------------------------------
 // Typed suites over the registry.
 
-template <class List>
-struct GtestTypes;
-template <class... Vs>
-struct GtestTypes<VariantList<Vs...>> {
-    using type = ::testing::Types<Vs...>;
-};
-
-struct VariantName {
-    template <class V>
-    static std::string GetName(int) {
-        std::string s = V::name;
-        for (char& ch : s)
-            if (ch == '-') ch = '_';
-        return s;
-    }
-};
-
 template <class V>
 class Traversal : public ::testing::Test {};
-TYPED_TEST_SUITE(Traversal, GtestTypes<Variants>::type, VariantName);
+TYPED_TEST_SUITE(Traversal, test::GTestTypes<Variants>::type, test::VariantTestName);
 
 TYPED_TEST(Traversal, AgreesWithBruteForceOnStandardScenes) {
     for (const Case& c : standard_cases()) expect_agreement<TypeParam>(c);

@@ -28,6 +28,7 @@
 #include "kdtrav/variants/sparse_boxes.hpp"
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/scenes.hpp"
+#include "support/variant_types.hpp"
 
 namespace kdtrav {
 namespace {
@@ -256,16 +257,7 @@ void check_rays(const TreeView& tree, std::span<const Triangle> tris, const std:
 template <class T>
 class AuxVariant : public ::testing::Test {};
 using AuxVariants = ::testing::Types<Ropes, RopeTrees, Backtrack, SparseBoxes>;
-class AuxNames {
-public:
-    template <class T>
-    static std::string GetName(int) {
-        std::string n = T::name;
-        std::replace(n.begin(), n.end(), '-', '_');
-        return n;
-    }
-};
-TYPED_TEST_SUITE(AuxVariant, AuxVariants, AuxNames);
+TYPED_TEST_SUITE(AuxVariant, AuxVariants, test::VariantTestName);
 
 // ---------------------------------------------------------------------------------
 // Scenes with exact coincidences.

@@ -28,6 +28,7 @@
 #include "kdtrav/variants/recursive_direction_2v.hpp"
 #include "kdtrav/variants/recursive_havran.hpp"
 #include "kdtrav/variants/recursive_origin.hpp"
+#include "support/variant_types.hpp"
 
 namespace kdtrav {
 namespace {
@@ -443,16 +444,7 @@ class StackVariant : public ::testing::Test {};
 
 using StackVariants = ::testing::Types<RecursiveOrigin, RecursiveOrigin2v, RecursiveHavran, Branchless, Branchless2v,
                                        RecursiveDirection2v>;
-struct VariantName {
-    template <class V>
-    static std::string GetName(int) {
-        std::string s = V::name;
-        for (char& c : s)
-            if (c == '-') c = '_';
-        return s;
-    }
-};
-TYPED_TEST_SUITE(StackVariant, StackVariants, VariantName);
+TYPED_TEST_SUITE(StackVariant, StackVariants, test::VariantTestName);
 
 TYPED_TEST(StackVariant, RandomScenesAgreeWithBruteForce) {
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {

@@ -32,6 +32,7 @@ function(kdtrav_verify_test name)
   target_link_libraries(${name} PRIVATE kdtrav_verify rapidcheck_gtest rapidcheck GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE KDTRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/variant_types.hpp
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=${KDTRAV_RC_PARAMS}")
 endfunction()
 

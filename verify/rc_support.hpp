@@ -11,27 +11,14 @@
 
 #include "kdtrav/registry.hpp"
 #include "properties.hpp"
+#include "support/variant_types.hpp"
 
 namespace kdtrav::verify {
 
-// kdtrav::VariantList<Vs...> as ::testing::Types<Vs...>, so a typed test runs for every
-// registered variant, including the ones added after this file was written.
-template <class List>
-struct AsGTestTypes;
-template <class... Vs>
-struct AsGTestTypes<VariantList<Vs...>> {
-    using type = ::testing::Types<Vs...>;
-};
-
-// Test names from the variants' stable names ("recursive-direction" -> "recursive_direction").
-struct VariantTestName {
-    template <class V>
-    static std::string GetName(int) {
-        std::string s = V::name;
-        std::replace(s.begin(), s.end(), '-', '_');
-        return s;
-    }
-};
+// The registry as typed-test parameters (tests/support/variant_types.hpp), so a typed
+// test runs for every registered variant, including the ones added after this file.
+using test::GTestTypes;
+using test::VariantTestName;
 
 // Runs a RapidCheck property inside the current GoogleTest test, with the number of
 // cases from RC_PARAMS (max_success) scaled by `share`: the expensive properties run

@@ -17,7 +17,7 @@ namespace {
 
 constexpr std::size_t kRaysPerCase = 8;
 
-using AllVariants = AsGTestTypes<Variants>::type;
+using AllVariants = GTestTypes<Variants>::type;
 
 template <class V>
 class Contract : public ::testing::Test {};

@@ -13,7 +13,7 @@
 namespace kdtrav::verify {
 namespace {
 
-using Broken = AsGTestTypes<teeth::BrokenVariants>::type;
+using Broken = GTestTypes<teeth::BrokenVariants>::type;
 
 template <class V>
 class Teeth : public ::testing::Test {};
