@@ -31,8 +31,10 @@ for h in "${harnesses[@]}"; do
   "$bin" -fork="$workers" -ignore_crashes=1 -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=10 \
     -artifact_prefix="$artifacts" "${dict[@]}" "$work" "$root/fuzz/corpus/$h" 2>&1 | tee "$build/fuzz-$h.log" |
     grep -E '^#[0-9]+.*(pulse|DONE)|INFO: fuzzed for|==ERROR|SUMMARY|crash-|timeout-|oom-' || true
-  # Throughput: the last status line's exec/s.
-  grep -Eo 'exec/s: [0-9]+' "$build/fuzz-$h.log" | tail -1 | sed "s/^/$h: /" || true
+  # Throughput: the last status line's executions, exec/s and time (-fork prints
+  # "#N: cov: ... exec/s R ... time: Ts", without the colon after exec/s).
+  grep -E '^#[0-9]+' "$build/fuzz-$h.log" | tail -1 |
+    sed -E "s/^#([0-9]+).*exec\/s:? ([0-9]+).*time: ([0-9]+)s.*/$h: \1 executions, exec\/s \2 (last pulse), \3 s/" || true
   n=$(find "$artifacts" -type f | wc -l)
   echo "$h: $n artifact(s)"
 done
