@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "kdtrav/fixed_stack.hpp"
+#include "kdtrav/stack_preparation.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/scenes.hpp"
@@ -706,18 +707,12 @@ struct Correct : CorrectCrossing {
 };
 
 template <class Policy>
-struct BrokenRecursive {
+struct BrokenRecursive : StackPreparation<kMaxTreeDepth> {
     static constexpr const char* name = Policy::name;
-    using Data = RecursiveDirection::Data;
     struct Entry {
         std::uint32_t node;
         float t0, t1;
     };
-    static std::size_t aux_bytes(const TreeView&) { return 0; }
-    static Status prepare(const TreeView& tree, std::span<std::byte> aux, Data& out) {
-        return RecursiveDirection::prepare(tree, aux, out);
-    }
-    static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {

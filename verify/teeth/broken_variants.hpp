@@ -6,6 +6,8 @@
 #include <span>
 
 #include "kdtrav/fixed_stack.hpp"
+#include "kdtrav/stack_preparation.hpp"
+#include "kdtrav/stack_traversal.hpp"
 #include "kdtrav/traversal_common.hpp"
 
 namespace kdtrav::verify::teeth {
@@ -108,26 +110,18 @@ constexpr SplitCrossing cross_split_origin_side(const RayPrecomputed& ray, const
     return c;
 }
 
-// A stack traversal like recursive-direction, parameterised by its classification.
-template <SplitCrossing (*Cross)(const RayPrecomputed&, const Node&, std::uint32_t, float, float), bool WidenRoot>
-struct StackTraversalWith {
-    struct Data {
-        TreeView tree;
-    };
+// 2. recursive-direction with split distances, and the scene-box clip, compared without
+// their error bound. The clip is part of the loop's prologue, so this one copies the loop
+// of stack_traversal.hpp rather than plugging a classification into it (as 3 does).
+struct UnwidenedDirection : StackPreparation<kMaxTreeDepth> {
+    static constexpr const char* name = "broken-unwidened-direction";
     struct Entry {
         std::uint32_t node;
         float t0, t1;
     };
-    static std::size_t aux_bytes(const TreeView&) { return 0; }
-    static Status prepare(const TreeView& tree, std::span<std::byte>, Data& out) {
-        out.tree = tree;
-        return Status::ok;
-    }
-    static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 
-    // The scene box clip, unwidened when the classification is.
-    static TInterval clip(const TreeView& tree, const RayPrecomputed& pre, const Ray& ray) {
-        if (WidenRoot) return root_interval(tree, pre, ray);
+    // The slab test on the scene box with the computed plane distances taken as exact.
+    static TInterval unwidened_clip(const TreeView& tree, const RayPrecomputed& pre, const Ray& ray) {
         if (tree.empty() || !is_well_formed(ray)) return {1.0f, 0.0f};
         TInterval r{ray.tmin, ray.tmax};
         for (int a = 0; a < 3; ++a) {
@@ -145,7 +139,7 @@ struct StackTraversalWith {
         const TreeView& tree = d.tree;
         Hit best = initial_hit(ray);
         const RayPrecomputed pre(ray);
-        const TInterval interval = clip(tree, pre, ray);
+        const TInterval interval = unwidened_clip(tree, pre, ray);
         if (!(interval.lo <= interval.hi)) return best;
         FixedStack<Entry, kMaxTreeDepth> stack;
         std::uint32_t index = 0;
@@ -154,7 +148,7 @@ struct StackTraversalWith {
             Node node = tree.nodes[index];
             while (!node.is_leaf()) {
                 observer.inner_node(index);
-                const SplitCrossing c = Cross(pre, node, index, t0, t1);
+                const SplitCrossing c = cross_split_unwidened(pre, node, index, t0, t1);
                 if (!c.visit_near) {
                     index = c.far_child;
                     t0 = c.far_t0;
@@ -182,13 +176,19 @@ struct StackTraversalWith {
     }
 };
 
-// 2. recursive-direction with split distances compared without their error bound.
-struct UnwidenedDirection : StackTraversalWith<cross_split_unwidened, false> {
-    static constexpr const char* name = "broken-unwidened-direction";
+// A classification function as the Order of the library's stack traversal.
+template <SplitCrossing (*Cross)(const RayPrecomputed&, const Node&, std::uint32_t, float, float)>
+struct OrderOf {
+    explicit constexpr OrderOf(const Ray&) {}
+    constexpr SplitCrossing operator()(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0,
+                                       float t1) const {
+        return Cross(pre, node, index, t0, t1);
+    }
 };
 
-// 3. recursive-origin without the embedded-origin case.
-struct OriginNoEmbedded : StackTraversalWith<cross_split_origin_side, true> {
+// 3. recursive-origin without the embedded-origin case: the library's own stack loop
+// (stack_traversal.hpp) with only the classification broken.
+struct OriginNoEmbedded : StackTraversal<OrderOf<cross_split_origin_side>, ThreeValueEntries, kMaxTreeDepth> {
     static constexpr const char* name = "broken-origin-no-embedded";
 };
 
