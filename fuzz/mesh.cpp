@@ -1,6 +1,7 @@
-// Fuzz harness (c): bytes -> the PLY and OBJ parsers (support/mesh_io.cpp). They must
-// return a mesh or an error for any input, never crash, hang or read out of bounds; a
-// mesh they accept must build (or be rejected with a triangle index) without crashing.
+// Fuzz harness (c): bytes -> the PLY, OBJ and STL parsers (support/mesh_io.cpp). They
+// must return a mesh or an error for any input, never crash, hang or read out of
+// bounds; a mesh they accept must build (or be rejected with a triangle index) without
+// crashing. Every input goes to every parser, so no byte is spent choosing one.
 #include <string>
 
 #include "mesh.hpp"
@@ -8,10 +9,14 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace kdtrav;
+    using Parser = support::MeshLoadResult (*)(const std::string&, const std::string&);
+    static constexpr struct {
+        Parser parse;
+        const char* name;
+    } kParsers[] = {{support::parse_ply, "fuzz.ply"}, {support::parse_obj, "fuzz.obj"}, {support::parse_stl, "fuzz.stl"}};
     const std::string bytes(reinterpret_cast<const char*>(data), size);
-    for (const bool ply : {true, false}) {
-        const support::MeshLoadResult r =
-            ply ? support::parse_ply(bytes, "fuzz.ply") : support::parse_obj(bytes, "fuzz.obj");
+    for (const auto& parser : kParsers) {
+        const support::MeshLoadResult r = parser.parse(bytes, parser.name);
         if (!r.ok) {
             if (r.error.message.empty()) __builtin_trap();  // an error must say what is wrong
             continue;

@@ -1,6 +1,7 @@
 // Internal to the support library: whole-file reads and writes with messages that name
-// the file, and little-endian encoding. Shared by the mesh, ray-file and PNG code so
-// that every file error reads the same way ("FILE: cannot open: reason").
+// the file, and encodings independent of the host's byte order. Shared by the mesh,
+// ray-file and PNG code so that every file error reads the same way ("FILE: cannot
+// open: reason").
 #pragma once
 #include <cerrno>
 #include <cstdint>
@@ -49,11 +50,17 @@ inline bool write_file_bytes(const std::string& path, std::string_view bytes, st
     return wrote && closed;
 }
 
-// Little-endian loads and stores assembled byte by byte, so the file format does not
-// depend on the host's byte order.
+// Loads and stores assembled byte by byte, so the file format does not depend on the
+// host's byte order.
 inline std::uint64_t load_le(const char* p, int bytes) {
     std::uint64_t value = 0;
     for (int i = bytes - 1; i >= 0; --i) value = (value << 8) | static_cast<unsigned char>(p[i]);
+    return value;
+}
+
+inline std::uint64_t load_be(const char* p, int bytes) {
+    std::uint64_t value = 0;
+    for (int i = 0; i < bytes; ++i) value = (value << 8) | static_cast<unsigned char>(p[i]);
     return value;
 }
 

@@ -14,7 +14,8 @@ struct Mesh {
 };
 
 // A mesh file could not be read. `message` names the file and where (line for text
-// formats, byte offset for binary ones) and says what is wrong.
+// formats, byte offset for binary ones, and the record or facet index) and says what is
+// wrong.
 struct MeshError {
     std::string message;
 };
@@ -25,13 +26,19 @@ struct MeshLoadResult {
     MeshError error;
 };
 
-// Reads PLY (ascii, binary_little_endian; float/double/int vertex properties; list
-// faces of any index type) and OBJ (v and f lines, negative and v/vt/vn indices).
-// The format is chosen by content (PLY magic), else by extension.
+// Reads PLY (ascii, binary_little_endian, binary_big_endian; float/double/int vertex
+// properties; list faces of any index type), OBJ (v and f lines, negative and v/vt/vn
+// indices) and STL (ascii, one or more solids; binary). The format is chosen by content
+// (PLY magic; a binary STL's size, 84 + 50 * its triangle count; a first word "solid"),
+// else by extension (.ply, .obj, .stl, any case). Non-finite coordinates are passed
+// through; the builder rejects them, naming the triangle.
 MeshLoadResult load_mesh(const std::string& path);
 
 // Parsers over bytes already in memory (fuzzers use these). `name` is used in messages.
+// parse_stl reads binary STL when the size says so (84 + 50 * count bytes, whatever
+// the header says), else ascii STL when the first word is "solid" or the bytes are text.
 MeshLoadResult parse_ply(const std::string& bytes, const std::string& name);
 MeshLoadResult parse_obj(const std::string& bytes, const std::string& name);
+MeshLoadResult parse_stl(const std::string& bytes, const std::string& name);
 
 }  // namespace kdtrav::support

@@ -1,11 +1,13 @@
-// PLY and OBJ readers. Both are fuzzed (parse_ply / parse_obj over arbitrary bytes), so
-// every read is bounds-checked, every count from a file is checked against the bytes
-// that could hold it before anything is allocated from it, and every loop consumes
-// input on each iteration (so none can spin on a huge declared count).
+// PLY, OBJ and STL readers. All are fuzzed (parse_ply / parse_obj / parse_stl over
+// arbitrary bytes), so every read is bounds-checked, every count from a file is checked
+// against the bytes that could hold it before anything is allocated from it, and every
+// loop consumes input on each iteration (so none can spin on a huge declared count).
 //
-// PLY: Turk, "The PLY Polygon File Format" (1994), as written by common tools: ascii
-// and binary_little_endian bodies, any scalar type for x, y, z, list faces under
-// "vertex_indices" or "vertex_index". OBJ: Wavefront's "v" and "f" statements.
+// PLY: Turk, "The PLY Polygon File Format" (1994), as written by common tools: ascii,
+// binary_little_endian and binary_big_endian bodies, any scalar type for x, y, z, list
+// faces under "vertex_indices" or "vertex_index". OBJ: Wavefront's "v" and "f"
+// statements. STL: 3D Systems' StereoLithography Interface Specification (1989), ascii
+// (one or more solids) and binary (80-byte header, uint32 count, 50-byte records).
 #include <array>
 #include <bit>
 #include <charconv>
@@ -104,6 +106,45 @@ struct LineCursor {
     }
 };
 
+// Whitespace-separated tokens of a text, each with the number of the line it starts on.
+struct TokenCursor {
+    std::string_view text;
+    std::size_t pos = 0;         // first byte not yet read
+    std::size_t line = 1;        // line of `pos`
+    std::size_t token_line = 1;  // line of the token last returned, or of the end of the text
+
+    bool next(std::string_view& token) {
+        while (pos < text.size() && is_space(text[pos])) line += text[pos++] == '\n' ? 1 : 0;
+        token_line = line;
+        if (pos >= text.size()) return false;
+        const std::size_t start = pos;
+        while (pos < text.size() && !is_space(text[pos])) ++pos;
+        token = text.substr(start, pos - start);
+        return true;
+    }
+
+    // Drops the rest of the current line (free text such as an STL solid's name).
+    void skip_line() {
+        while (pos < text.size() && text[pos] != '\n') ++pos;
+    }
+};
+
+// Triangle ids are uint32 with kNoHit reserved for a miss.
+bool fits_primitive_ids(std::size_t triangles) { return triangles < kNoHit; }
+
+MeshLoadResult too_many_triangles(std::size_t triangles, const std::string& name) {
+    return failure(name + ": " + std::to_string(triangles) + " triangles exceed the 32-bit primitive ids");
+}
+
+MeshLoadResult mesh_of(std::vector<Triangle> triangles, const std::string& name) {
+    if (!fits_primitive_ids(triangles.size())) return too_many_triangles(triangles.size(), name);
+    MeshLoadResult result;
+    result.ok = true;
+    result.mesh.name = name;
+    result.mesh.triangles = std::move(triangles);
+    return result;
+}
+
 // Vertices and triangles by index while a file is read; positions are looked up at the
 // end because a PLY file may list its faces before its vertices.
 struct IndexedMesh {
@@ -118,16 +159,10 @@ struct IndexedMesh {
     }
 
     MeshLoadResult finish(const std::string& name) const {
-        // Triangle ids are uint32 with kNoHit reserved for a miss.
-        if (triangles.size() >= kNoHit)
-            return failure(name + ": " + std::to_string(triangles.size()) + " triangles exceed the 32-bit primitive ids");
-        MeshLoadResult result;
-        result.ok = true;
-        result.mesh.name = name;
-        result.mesh.triangles.reserve(triangles.size());
-        for (const auto& t : triangles)
-            result.mesh.triangles.push_back({vertices[t[0]], vertices[t[1]], vertices[t[2]]});
-        return result;
+        std::vector<Triangle> out;
+        out.reserve(triangles.size());
+        for (const auto& t : triangles) out.push_back({vertices[t[0]], vertices[t[1]], vertices[t[2]]});
+        return mesh_of(std::move(out), name);
     }
 };
 
@@ -180,7 +215,7 @@ struct PlyElement {
     std::vector<PlyProperty> properties;
 };
 
-enum class PlyFormat : std::uint8_t { none, ascii, binary_little_endian };
+enum class PlyFormat : std::uint8_t { none, ascii, binary_little_endian, binary_big_endian };
 
 struct PlyHeader {
     PlyFormat format = PlyFormat::none;
@@ -217,8 +252,7 @@ private:
         if (tok[2] != "1.0") return bad("unsupported PLY version " + shown(tok[2]));
         if (tok[1] == "ascii") header.format = PlyFormat::ascii;
         else if (tok[1] == "binary_little_endian") header.format = PlyFormat::binary_little_endian;
-        else if (tok[1] == "binary_big_endian")
-            return bad("binary_big_endian PLY is not supported (convert it to binary_little_endian or ascii)");
+        else if (tok[1] == "binary_big_endian") header.format = PlyFormat::binary_big_endian;
         else return bad("unknown format " + shown(tok[1]));
         return true;
     }
@@ -377,7 +411,8 @@ bool check_counts(const PlyHeader& h, const std::string& name, std::size_t file_
 }
 
 // ---------------------------------------------------------------- PLY body readers
-// Two readers with one interface, so the element logic below exists once:
+// Two readers with one interface, so the element logic below exists once (and the
+// binary one takes the byte order, so both binary formats share it):
 //   read(type, value)  the next value; false on failure, see fail()
 //   skip(type, count)  skips the items of a list
 //   fail(what)         false; `location` = where the last value attempted starts
@@ -388,15 +423,11 @@ public:
     std::string location, problem;
 
     AsciiReader(std::string_view data, std::size_t offset, std::size_t line, const std::string& name)
-        : data_(data), pos_(offset), line_(line), mark_line_(line), name_(name) {}
+        : tokens_{data, offset, line, line}, name_(name) {}
 
     bool read(Scalar, double& value) {
-        while (pos_ < data_.size() && is_space(data_[pos_])) line_ += data_[pos_++] == '\n' ? 1 : 0;
-        mark_line_ = line_;
-        if (pos_ >= data_.size()) return fail("unexpected end of file");
-        const std::size_t start = pos_;
-        while (pos_ < data_.size() && !is_space(data_[pos_])) ++pos_;
-        const std::string_view token = data_.substr(start, pos_ - start);
+        std::string_view token;
+        if (!tokens_.next(token)) return fail("unexpected end of file");
         if (!parse_double(token, value)) return fail("non-numeric token " + shown(token));
         return true;
     }
@@ -409,14 +440,13 @@ public:
     }
 
     bool fail(const std::string& what) {
-        location = at_line(name_, mark_line_);
+        location = at_line(name_, tokens_.token_line);
         problem = what;
         return false;
     }
 
 private:
-    std::string_view data_;
-    std::size_t pos_, line_, mark_line_;
+    TokenCursor tokens_;
     const std::string& name_;
 };
 
@@ -424,14 +454,14 @@ class BinaryReader {
 public:
     std::string location, problem;
 
-    BinaryReader(std::string_view data, std::size_t offset, const std::string& name)
-        : data_(data), pos_(offset), mark_(offset), name_(name) {}
+    BinaryReader(std::string_view data, std::size_t offset, std::endian order, const std::string& name)
+        : data_(data), pos_(offset), mark_(offset), order_(order), name_(name) {}
 
     bool read(Scalar type, double& value) {
         mark_ = pos_;
         const auto bytes = static_cast<std::size_t>(info(type).bytes);
         if (data_.size() - pos_ < bytes) return truncated(bytes);
-        value = decode(type, data_.data() + pos_);
+        value = decode(type, load(data_.data() + pos_, info(type).bytes));
         pos_ += bytes;
         return true;
     }
@@ -456,8 +486,11 @@ private:
                     std::to_string(data_.size() - pos_) + " left");
     }
 
-    static double decode(Scalar type, const char* p) {
-        const std::uint64_t bits = detail::load_le(p, info(type).bytes);
+    std::uint64_t load(const char* p, int bytes) const {
+        return order_ == std::endian::little ? detail::load_le(p, bytes) : detail::load_be(p, bytes);
+    }
+
+    static double decode(Scalar type, std::uint64_t bits) {
         switch (type) {  // C++20 makes the unsigned-to-signed conversions modular
             case Scalar::i8: return static_cast<std::int8_t>(bits);
             case Scalar::u8: return static_cast<std::uint8_t>(bits);
@@ -473,6 +506,7 @@ private:
 
     std::string_view data_;
     std::size_t pos_, mark_;
+    std::endian order_;
     const std::string& name_;
 };
 
@@ -654,6 +688,172 @@ bool parse_obj_face(const std::vector<std::string_view>& tok, IndexedMesh& mesh,
 // Everything after '#' is a comment.
 std::string_view strip_comment(std::string_view line) { return line.substr(0, line.find('#')); }
 
+// ---------------------------------------------------------------- STL, binary
+
+constexpr std::size_t kStlHeaderBytes = 80;  // free text, may begin with "solid"
+constexpr std::size_t kStlFirstRecord = kStlHeaderBytes + 4;
+constexpr std::size_t kStlRecordBytes = 50;  // normal, 3 vertices (12 floats), uint16 attribute
+
+std::uint64_t declared_stl_triangles(std::string_view bytes) { return detail::load_le(bytes.data() + kStlHeaderBytes, 4); }
+
+// A binary STL has no magic, only a size: 84 + 50 * count. Robust readers decide by it,
+// since exporters also write headers starting with "solid".
+bool is_binary_stl(std::string_view bytes) {
+    return bytes.size() >= kStlFirstRecord &&
+           kStlFirstRecord + kStlRecordBytes * declared_stl_triangles(bytes) == bytes.size();
+}
+
+// Why `bytes` is not a binary STL, and at which byte; for a file where is_binary_stl fails.
+std::string binary_stl_problem(std::string_view bytes, std::size_t& offset) {
+    if (bytes.size() < kStlFirstRecord) {
+        offset = 0;
+        return "too short for a binary STL: the header and triangle count take 84 bytes, the file has " +
+               std::to_string(bytes.size());
+    }
+    offset = kStlHeaderBytes;
+    const std::uint64_t count = declared_stl_triangles(bytes);
+    const std::uint64_t expected = kStlFirstRecord + kStlRecordBytes * count;
+    std::string what = "binary STL declares " + std::to_string(count) + " triangles (" + std::to_string(expected) +
+                       " bytes), but the file has " + std::to_string(bytes.size()) + " bytes: ";
+    if (bytes.size() > expected) return what + std::to_string(bytes.size() - expected) + " bytes follow the last record";
+    const std::size_t record = (bytes.size() - kStlFirstRecord) / kStlRecordBytes;
+    return what + "record " + std::to_string(record) + " at byte " +
+           std::to_string(kStlFirstRecord + record * kStlRecordBytes) + " is truncated";
+}
+
+// Records are read as bits: NaN and infinite coordinates pass through, like every
+// reader here, and the builder rejects them naming the triangle.
+MeshLoadResult parse_binary_stl(std::string_view bytes, const std::string& name) {
+    const auto load_float = [&](std::size_t at) {
+        return std::bit_cast<float>(static_cast<std::uint32_t>(detail::load_le(bytes.data() + at, 4)));
+    };
+    const auto load_vertex = [&](std::size_t at) { return Vec3{load_float(at), load_float(at + 4), load_float(at + 8)}; };
+    std::vector<Triangle> triangles;
+    const std::uint64_t count = declared_stl_triangles(bytes);  // is_binary_stl: the bytes are there
+    triangles.reserve(static_cast<std::size_t>(count));
+    for (std::size_t at = kStlFirstRecord; at < bytes.size(); at += kStlRecordBytes)  // the normal at `at` is unused
+        triangles.push_back({load_vertex(at + 12), load_vertex(at + 24), load_vertex(at + 36)});
+    return mesh_of(std::move(triangles), name);
+}
+
+// ---------------------------------------------------------------- STL, ascii
+
+// Keywords in any case: some CAD exporters write "SOLID", "FACET NORMAL", ...
+bool is_keyword(std::string_view token, std::string_view keyword) {
+    if (token.size() != keyword.size()) return false;
+    for (std::size_t i = 0; i < token.size(); ++i)
+        if ((token[i] >= 'A' && token[i] <= 'Z' ? token[i] - 'A' + 'a' : token[i]) != keyword[i]) return false;
+    return true;
+}
+
+// "solid" as the first word: ascii STL, or a binary one whose header says so.
+bool starts_with_solid(std::string_view bytes) {
+    TokenCursor tokens{bytes};
+    std::string_view first;
+    return tokens.next(first) && is_keyword(first, "solid");
+}
+
+// solid NAME (facet normal N N N outer loop vertex V V V x3 endloop endfacet)* endsolid NAME,
+// one or more times. Errors name the line of the offending token and, inside a facet,
+// its index (the triangle id).
+class AsciiStlParser {
+public:
+    AsciiStlParser(std::string_view text, const std::string& name) : tokens_{text}, name_(name) {}
+
+    bool parse() {
+        std::string_view token;
+        if (!next(token, "'solid'")) return false;
+        for (;;) {  // each pass consumes a solid or fails
+            if (!is_keyword(token, "solid")) return unexpected(token, "'solid'");
+            tokens_.skip_line();
+            if (!read_solid()) return false;
+            if (!tokens_.next(token)) return true;  // end of file after endsolid
+        }
+    }
+
+    std::vector<Triangle> triangles;
+    std::string error;
+
+private:
+    bool read_solid() {
+        for (std::string_view token;;) {  // each pass consumes a facet or fails
+            if (!next(token, "'facet' or 'endsolid'")) return false;
+            if (is_keyword(token, "endsolid")) {
+                tokens_.skip_line();
+                return true;
+            }
+            if (!is_keyword(token, "facet")) return unexpected(token, "'facet' or 'endsolid'");
+            if (!read_facet()) return false;
+        }
+    }
+
+    bool read_facet() {
+        facet_ = "facet " + std::to_string(triangles.size()) + ": ";
+        Vec3 normal, v0, v1, v2;  // the normal is checked to be numbers, then unused
+        const bool ok = expect("normal") && read_vec3(normal, "facet normal") && expect("outer") && expect("loop") &&
+                        expect("vertex") && read_vec3(v0, "vertex") && expect("vertex") && read_vec3(v1, "vertex") &&
+                        expect("vertex") && read_vec3(v2, "vertex") &&
+                        expect("endloop", " (an STL facet has exactly 3 vertices)") && expect("endfacet");
+        if (ok) triangles.push_back({v0, v1, v2});
+        facet_.clear();
+        return ok;
+    }
+
+    bool read_vec3(Vec3& out, std::string_view what) {
+        for (int a = 0; a < 3; ++a) {
+            std::string_view token;
+            double value = 0.0;
+            if (!next(token, "a number")) return false;
+            if (!parse_double(token, value)) return fail("non-numeric token " + shown(token) + " in a " + std::string(what));
+            out[a] = static_cast<float>(value);  // beyond float range: +-inf, which the builder reports
+        }
+        return true;
+    }
+
+    bool expect(std::string_view keyword, std::string_view note = "") {
+        std::string_view token;
+        const std::string wanted = "'" + std::string(keyword) + "'";
+        if (!next(token, wanted)) return false;
+        return is_keyword(token, keyword) || unexpected(token, wanted + std::string(note));
+    }
+
+    bool next(std::string_view& token, const std::string& wanted) {
+        return tokens_.next(token) || fail("unexpected end of file: expected " + wanted);
+    }
+
+    bool unexpected(std::string_view token, const std::string& wanted) {
+        return fail("expected " + wanted + ", found " + shown(token));
+    }
+
+    bool fail(const std::string& what) {
+        error = at_line(name_, tokens_.token_line) + facet_ + what;
+        return false;
+    }
+
+    TokenCursor tokens_;
+    const std::string& name_;
+    std::string facet_;  // "facet K: " while inside one
+};
+
+// Printable ASCII and whitespace only, as ascii STL is. A file with other bytes that
+// fails as ascii STL may be a binary STL with a wrong count, and the message says so.
+bool is_text(std::string_view bytes) {
+    for (const char c : bytes)
+        if (!(is_space(c) || (c >= 0x20 && c < 0x7F))) return false;
+    return true;
+}
+
+MeshLoadResult parse_ascii_stl(std::string_view bytes, const std::string& name) {
+    AsciiStlParser parser(bytes, name);
+    if (parser.parse()) return mesh_of(std::move(parser.triangles), name);
+    if (bytes.size() >= kStlFirstRecord && !is_text(bytes)) {
+        std::size_t offset = 0;
+        const std::string problem = binary_stl_problem(bytes, offset);
+        return failure(parser.error + " (nor is it binary STL: byte " + std::to_string(offset) + ": " + problem + ")");
+    }
+    return failure(parser.error);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- public API
@@ -672,7 +872,8 @@ MeshLoadResult parse_ply(const std::string& bytes, const std::string& name) {
         AsciiReader reader(bytes, header.data_offset, header.data_line, name);
         if (!read_elements(reader, header, layout, mesh, error)) return failure(error);
     } else {
-        BinaryReader reader(bytes, header.data_offset, name);
+        const auto order = header.format == PlyFormat::binary_big_endian ? std::endian::big : std::endian::little;
+        BinaryReader reader(bytes, header.data_offset, order, name);
         if (!read_elements(reader, header, layout, mesh, error)) return failure(error);
     }
     return mesh.finish(name);
@@ -702,16 +903,31 @@ MeshLoadResult parse_obj(const std::string& bytes, const std::string& name) {
     return mesh.finish(name);
 }
 
+MeshLoadResult parse_stl(const std::string& bytes, const std::string& name) {
+    if (bytes.empty()) return failure(name + ": file is empty");
+    if (is_binary_stl(bytes)) return parse_binary_stl(bytes, name);
+    // Text is read as ascii even without "solid", so that its errors are about keywords.
+    if (starts_with_solid(bytes) || is_text(bytes)) return parse_ascii_stl(bytes, name);
+    std::size_t offset = 0;
+    const std::string problem = binary_stl_problem(bytes, offset);
+    return failure(at_byte(name, offset) + problem);
+}
+
 MeshLoadResult load_mesh(const std::string& path) {
     std::string bytes, error;
     if (!detail::read_file_bytes(path, bytes, error)) return failure(error);
+    // Content first: a file's name can lie, its first bytes rarely do. An OBJ reader
+    // would read an STL file as an empty mesh, silently.
     if (looks_like_ply(bytes)) return parse_ply(bytes, path);
+    if (is_binary_stl(bytes) || starts_with_solid(bytes)) return parse_stl(bytes, path);
     std::string extension = std::filesystem::path(path).extension().string();
     for (char& c : extension) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
     if (extension == ".ply") return parse_ply(bytes, path);
     if (extension == ".obj") return parse_obj(bytes, path);
+    if (extension == ".stl") return parse_stl(bytes, path);
     if (bytes.empty()) return failure(path + ": file is empty");
-    return failure(path + ": unknown mesh format: not PLY by content, and the name does not end in .ply or .obj");
+    return failure(path +
+                   ": unknown mesh format: not PLY or STL by content, and the name does not end in .ply, .obj or .stl");
 }
 
 }  // namespace kdtrav::support
