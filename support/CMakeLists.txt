@@ -10,4 +10,7 @@ add_library(kdtrav_support STATIC
 )
 target_include_directories(kdtrav_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_support PUBLIC kdtrav)
+# zlib deflates the PNG writer's pixels (image.cpp); Debian's zlib1g-dev.
+find_package(ZLIB REQUIRED)
+target_link_libraries(kdtrav_support PRIVATE ZLIB::ZLIB)
 target_compile_options(kdtrav_support PRIVATE -Wall -Wextra -Werror)

@@ -1,5 +1,5 @@
-// An 8-bit RGB image and a dependency-free PNG writer (stored deflate blocks, CRC-32
-// and Adler-32 computed here).
+// An 8-bit RGB image and a PNG writer (rows filtered per PNG's adaptive heuristic, then
+// deflated by zlib).
 #pragma once
 #include <cstdint>
 #include <string>

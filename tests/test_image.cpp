@@ -1,14 +1,19 @@
-// The PNG writer: the file is read back and decoded by an independent reader written
-// here (chunk CRCs with a bitwise CRC-32, the zlib header, stored deflate blocks, the
-// Adler-32 trailer), then compared with the pixels.
+// The PNG writer: the file is read back and decoded here (chunk CRCs with a bitwise
+// CRC-32, the zlib header, zlib's inflate, which checks the Adler-32 trailer, and an
+// un-filter written from the spec), then compared with the pixels; compression of flat
+// and of incompressible images.
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <random>
+#include <set>
 #include <string>
 
 #include "image.hpp"
@@ -24,7 +29,7 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
     return v;
 }
 
-// Bitwise CRC-32 (no table), to check the writer's table-driven one independently.
+// Bitwise CRC-32 (no table), to check the writer's (zlib's table-driven one) independently.
 std::uint32_t crc32_bitwise(const std::string& bytes) {
     std::uint32_t c = 0xFFFFFFFFu;
     for (unsigned char b : bytes) {
@@ -34,21 +39,12 @@ std::uint32_t crc32_bitwise(const std::string& bytes) {
     return ~c;
 }
 
-// Adler-32 straight from its definition (RFC 1950 section 8), modulo at every step.
-std::uint32_t adler32_plain(const std::string& bytes) {
-    std::uint32_t a = 1, b = 0;
-    for (unsigned char x : bytes) {
-        a = (a + x) % 65521;
-        b = (b + a) % 65521;
-    }
-    return (b << 16) | a;
-}
-
 struct Png {
     std::map<std::string, std::string> chunks;  // type -> data (IDAT concatenated)
     std::vector<std::string> order;
-    std::size_t stored_blocks = 0;
-    std::string raw;  // inflated scanlines
+    std::string raw;                     // inflated scanlines: filter type byte, filtered row
+    std::vector<std::uint8_t> rgb;       // the pixels, un-filtered
+    std::set<int> filters;               // the filter types the rows use
 };
 
 std::string read_file(const std::string& path) {
@@ -72,48 +68,72 @@ void read_chunks(const std::string& file, Png& png) {
     }
 }
 
-// Inflates a zlib stream made only of stored blocks.
-void inflate_stored(const std::string& z, Png& png) {
-    ASSERT_GE(z.size(), 6u);
+// Inflates the zlib stream with zlib itself, which also checks the Adler-32 trailer, and
+// requires the stream to end exactly at the end of the data.
+void inflate_idat(const std::string& z, std::size_t expected_size, Png& png) {
+    ASSERT_GE(z.size(), 2u);
     const auto cmf = static_cast<unsigned char>(z[0]), flg = static_cast<unsigned char>(z[1]);
-    EXPECT_EQ(cmf & 0x0F, 8);                 // deflate
-    EXPECT_LE(cmf >> 4, 7);                   // window at most 32 KiB
-    EXPECT_EQ((cmf * 256 + flg) % 31, 0);     // header check bits
-    EXPECT_EQ(flg & 0x20, 0);                 // no preset dictionary
-    std::size_t at = 2;
-    for (bool final = false; !final;) {
-        ASSERT_LE(at + 5, z.size());
-        const auto header = static_cast<unsigned char>(z[at]);
-        final = (header & 1) != 0;
-        ASSERT_EQ((header >> 1) & 3, 0) << "not a stored block";
-        const unsigned len = static_cast<unsigned char>(z[at + 1]) | static_cast<unsigned char>(z[at + 2]) << 8;
-        const unsigned nlen = static_cast<unsigned char>(z[at + 3]) | static_cast<unsigned char>(z[at + 4]) << 8;
-        ASSERT_EQ(len ^ 0xFFFFu, nlen);
-        ASSERT_LE(at + 5 + len, z.size());
-        png.raw += z.substr(at + 5, len);
-        ++png.stored_blocks;
-        at += 5 + len;
+    EXPECT_EQ(cmf & 0x0F, 8);              // deflate
+    EXPECT_LE(cmf >> 4, 7);                // window at most 32 KiB
+    EXPECT_EQ((cmf * 256 + flg) % 31, 0);  // header check bits
+    EXPECT_EQ(flg & 0x20, 0);              // no preset dictionary
+    z_stream stream{};
+    ASSERT_EQ(inflateInit(&stream), Z_OK);
+    png.raw.assign(expected_size + 1, '\0');  // one spare byte: more data than expected is seen
+    stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(z.data()));
+    stream.avail_in = static_cast<uInt>(z.size());
+    stream.next_out = reinterpret_cast<Bytef*>(png.raw.data());
+    stream.avail_out = static_cast<uInt>(png.raw.size());
+    const int status = inflate(&stream, Z_FINISH);
+    inflateEnd(&stream);
+    ASSERT_EQ(status, Z_STREAM_END) << (stream.msg != nullptr ? stream.msg : "");
+    EXPECT_EQ(stream.avail_in, 0u) << "bytes after the end of the zlib stream";
+    png.raw.resize(stream.total_out);
+    ASSERT_EQ(png.raw.size(), expected_size);
+}
+
+// Reverses PNG filter method 0 (spec section 9) the plain way, byte by byte, with
+// a = left, b = above, c = upper left, all 0 outside the image.
+int unfilter_predictor(int type, int a, int b, int c) {
+    if (type == 1) return a;
+    if (type == 2) return b;
+    if (type == 3) return (a + b) / 2;
+    if (type == 4) {
+        const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+        return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
     }
-    ASSERT_EQ(at + 4, z.size()) << "Adler-32 must end the stream";
-    EXPECT_EQ(be32(z, at), adler32_plain(png.raw));
+    return 0;
+}
+
+void unfilter(int width, int height, Png& png) {
+    const std::size_t row_bytes = static_cast<std::size_t>(width) * 3;
+    png.rgb.assign(row_bytes * height, 0);
+    for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y) {
+        const int type = static_cast<unsigned char>(png.raw[y * (row_bytes + 1)]);
+        ASSERT_LE(type, 4) << "row " << y;
+        png.filters.insert(type);
+        for (std::size_t x = 0; x < row_bytes; ++x) {
+            const auto at = [&](std::size_t yy, std::size_t xx) { return static_cast<int>(png.rgb[yy * row_bytes + xx]); };
+            const int a = x >= 3 ? at(y, x - 3) : 0, b = y > 0 ? at(y - 1, x) : 0;
+            const int c = x >= 3 && y > 0 ? at(y - 1, x - 3) : 0;
+            const int filtered = static_cast<unsigned char>(png.raw[y * (row_bytes + 1) + 1 + x]);
+            png.rgb[y * row_bytes + x] = static_cast<std::uint8_t>(filtered + unfilter_predictor(type, a, b, c));
+        }
+    }
 }
 
 Png decode(const std::string& path) {
     Png png;
     read_chunks(read_file(path), png);
-    inflate_stored(png.chunks["IDAT"], png);
-    return png;
-}
-
-// The scanlines a reader must recover: filter byte 0, then RGB triples, top row first.
-std::string expected_raw(const Image& image) {
-    std::string raw;
-    for (int y = 0; y < image.height; ++y) {
-        raw.push_back('\0');
-        for (int x = 0; x < image.width * 3; ++x)
-            raw.push_back(static_cast<char>(image.rgb[(static_cast<std::size_t>(y) * image.width * 3) + x]));
+    const std::string& ihdr = png.chunks["IHDR"];
+    if (ihdr.size() != 13) {
+        ADD_FAILURE() << "IHDR has " << ihdr.size() << " bytes";
+        return png;
     }
-    return raw;
+    const auto width = static_cast<int>(be32(ihdr, 0)), height = static_cast<int>(be32(ihdr, 4));
+    inflate_idat(png.chunks["IDAT"], (static_cast<std::size_t>(width) * 3 + 1) * height, png);
+    if (png.raw.size() == (static_cast<std::size_t>(width) * 3 + 1) * height) unfilter(width, height, png);
+    return png;
 }
 
 Image pattern(int w, int h) {
@@ -122,6 +142,26 @@ Image pattern(int w, int h) {
         for (int x = 0; x < w; ++x)
             image.set(x, y, static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 13),
                       static_cast<std::uint8_t>(x ^ y));
+    return image;
+}
+
+// Bytes no filter predicts: deflate cannot shrink them, the round trip must still hold.
+Image noise(int w, int h) {
+    Image image(w, h);
+    std::mt19937 rng(7);
+    for (std::uint8_t& b : image.rgb) b = static_cast<std::uint8_t>(rng());
+    return image;
+}
+
+// Smooth shading with hard edges, like a render: rows where each filter type wins.
+Image shaded(int w, int h) {
+    Image image(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const bool wall = (x / 9 + y / 7) % 3 == 0;
+            image.set(x, y, static_cast<std::uint8_t>(wall ? 40 : x * 3 + y), static_cast<std::uint8_t>(y * 2),
+                      static_cast<std::uint8_t>(wall ? 200 : (x * y) / 8));
+        }
     return image;
 }
 
@@ -146,12 +186,16 @@ TEST(Image, SetWritesRgbAndIgnoresOutOfRange) {
     EXPECT_EQ(image.rgb, before);
 }
 
+// Writes `image` to a file in the fixture's directory and decodes it back.
+Png round_trip(const Image& image, const fs::path& path) {
+    std::string error;
+    EXPECT_TRUE(write_png(image, path.string(), error)) << error;
+    return decode(path.string());
+}
+
 TEST_F(PngFile, SmallImageStructure) {
     const Image image = pattern(7, 5);
-    const std::string path = (dir / "small.png").string();
-    std::string error;
-    ASSERT_TRUE(write_png(image, path, error)) << error;
-    const Png png = decode(path);
+    const Png png = round_trip(image, dir / "small.png");
     EXPECT_EQ(png.order, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
     const std::string& ihdr = png.chunks.at("IHDR");
     ASSERT_EQ(ihdr.size(), 13u);
@@ -159,40 +203,47 @@ TEST_F(PngFile, SmallImageStructure) {
     EXPECT_EQ(be32(ihdr, 4), 5u);
     EXPECT_EQ(ihdr.substr(8), std::string("\x08\x02\x00\x00\x00", 5));  // 8-bit RGB, deflate, no interlace
     EXPECT_TRUE(png.chunks.at("IEND").empty());
-    EXPECT_EQ(png.stored_blocks, 1u);
-    EXPECT_EQ(png.raw, expected_raw(image));
+    EXPECT_EQ(png.rgb, image.rgb);
 }
 
-// 200 x 120 RGB is 120 * 601 = 72120 bytes of scanlines: two stored blocks.
-TEST_F(PngFile, LargeImageSplitsIntoStoredBlocks) {
-    const Image image = pattern(200, 120);
-    const std::string path = (dir / "large.png").string();
-    std::string error;
-    ASSERT_TRUE(write_png(image, path, error)) << error;
-    const Png png = decode(path);
-    EXPECT_EQ(png.stored_blocks, 2u);
-    EXPECT_EQ(png.raw, expected_raw(image));
-}
-
-// Exactly 65535 bytes of scanlines (771 rows of 1 + 3 * 28): one full block, no empty one.
-TEST_F(PngFile, ExactlyOneFullBlock) {
-    const Image image = pattern(28, 771);
-    const std::string path = (dir / "full.png").string();
-    std::string error;
-    ASSERT_TRUE(write_png(image, path, error)) << error;
-    const Png png = decode(path);
-    EXPECT_EQ(png.stored_blocks, 1u);
-    EXPECT_EQ(png.raw.size(), 65535u);
-    EXPECT_EQ(png.raw, expected_raw(image));
+// Images of several sizes and kinds decode to their pixels; together their rows use
+// every filter type, so each one's un-filtering is checked against the writer's.
+TEST_F(PngFile, PixelsSurviveEveryFilterType) {
+    std::set<int> filters;
+    const std::pair<const char*, Image> images[] = {
+        {"pattern", pattern(200, 120)}, {"noise", noise(33, 17)},   {"shaded", shaded(160, 90)},
+        {"column", pattern(1, 50)},     {"row", pattern(300, 1)},   {"tall", shaded(2, 400)},
+    };
+    for (const auto& [name, image] : images) {
+        const Png png = round_trip(image, dir / (std::string(name) + ".png"));
+        EXPECT_EQ(png.rgb, image.rgb) << name;
+        filters.insert(png.filters.begin(), png.filters.end());
+    }
+    EXPECT_EQ(filters, (std::set<int>{0, 1, 2, 3, 4}));
 }
 
 TEST_F(PngFile, OnePixel) {
     Image image(1, 1);
     image.set(0, 0, 255, 0, 128);
-    const std::string path = (dir / "one.png").string();
-    std::string error;
-    ASSERT_TRUE(write_png(image, path, error)) << error;
-    EXPECT_EQ(decode(path).raw, std::string("\x00\xFF\x00\x80", 4));
+    EXPECT_EQ(round_trip(image, dir / "one.png").rgb, image.rgb);
+}
+
+// A flat 512 x 512 image is 786,944 bytes of scanlines; deflated, well under 1% of it.
+TEST_F(PngFile, FlatImageCompressesToASmallFraction) {
+    Image image(512, 512);
+    for (int y = 0; y < 512; ++y)
+        for (int x = 0; x < 512; ++x) image.set(x, y, 30, 144, 255);
+    const fs::path path = dir / "flat.png";
+    EXPECT_EQ(round_trip(image, path).rgb, image.rgb);
+    EXPECT_LT(fs::file_size(path), (512u * 3 + 1) * 512 / 100);
+}
+
+// Noise cannot be compressed; zlib falls back to stored blocks, the file stays near raw.
+TEST_F(PngFile, IncompressibleImageStaysNearItsRawSize) {
+    const Image image = noise(256, 256);
+    const fs::path path = dir / "noise.png";
+    EXPECT_EQ(round_trip(image, path).rgb, image.rgb);
+    EXPECT_LT(fs::file_size(path), (256u * 3 + 1) * 256 * 101 / 100);
 }
 
 TEST_F(PngFile, ErrorsNameThePath) {
