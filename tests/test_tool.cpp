@@ -17,6 +17,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -236,6 +237,11 @@ TEST_F(ToolTest, UsageErrorsExitTwoWithAMessage) {
         {"trace @MESH --rays r.bin --out h.bin --variant nope", "brute-force"},  // lists the valid names
         {"render @MESH -o x.png --size 80x", "--size"},
         {"render @MESH -o x.png --shade rainbow", "--shade"},
+        {"render @MESH -o x.png --shade cost --cost joules", "--cost"},
+        {"render @MESH -o x.png --cost tests", "--cost"},  // --cost without --shade cost
+        {"demo @MESH --cost joules", "--cost"},
+        {"rays @MESH --kind random --count 5 -o r.bin --json", "--json"},  // prints no figures
+        {"variants --json", "--json"},
         {"rays @MESH --kind sideways -o r.bin", "--kind"},
         {"rays @MESH --kind random --count 0 -o r.bin", "--count"},
         {"info @MESH --frob", "--frob"},
@@ -294,7 +300,7 @@ TEST_F(ToolTest, UnwritableOutputExitsOne) {
 
 TEST_F(ToolTest, RenderWritesAPng) {
     const std::string mesh = quoted(write_mesh());
-    for (const char* shade : {"normal", "distance"}) {
+    for (const char* shade : {"normal", "distance", "cost", "cost --cost tests"}) {
         const ToolRun r = run("render " + mesh + " -o img.png --size 64x48 --shade " + shade);
         ASSERT_EQ(r.status, 0) << r.err;
         const std::string png = read_file(path("img.png"));
@@ -314,7 +320,7 @@ TEST_F(ToolTest, InfoAndBenchReportTheTree) {
     const ToolRun bench = run("bench " + mesh + " --size 32x32 --repeat 1 --any-hit --json");
     ASSERT_EQ(bench.status, 0) << bench.err;
     EXPECT_EQ(bench.out.front(), '{');
-    EXPECT_NE(bench.out.find("\"mrays_per_second\""), std::string::npos);
+    EXPECT_NE(bench.out.find("\"cpu_mrays_per_second\""), std::string::npos);
     EXPECT_NE(bench.err.find("Mrays/s"), std::string::npos);  // the table moves to stderr with --json
 }
 
@@ -335,6 +341,70 @@ TEST_F(ToolTest, VerifyIsCleanAndIndependentOfThreads) {
     EXPECT_FALSE(table(one.out).empty()) << one.out;
     EXPECT_EQ(table(one.out), table(two.out));
     EXPECT_NE(one.out.find("recursive-direction"), std::string::npos);
+}
+
+TEST_F(ToolTest, VersionPrintsTheVersion) {
+    const ToolRun dash = run("--version");
+    ASSERT_EQ(dash.status, 0) << dash.err;
+    ASSERT_EQ(dash.out.rfind("kdtrav ", 0), 0u) << dash.out;
+    EXPECT_GT(dash.out.size(), std::string("kdtrav \n").size()) << dash.out;
+    const ToolRun command = run("version");
+    ASSERT_EQ(command.status, 0) << command.err;
+    EXPECT_EQ(command.out, dash.out);
+}
+
+// Every command that prints figures has --json: stdout holds one JSON object that
+// starts with the fields every document carries (docs/format.md), and the text report
+// moves to stderr.
+TEST_F(ToolTest, EveryJsonDocumentCarriesTheVersions) {
+    const std::string mesh = quoted(write_mesh());
+    ASSERT_EQ(run("rays " + mesh + " --kind random --count 100 -o rays.bin").status, 0);
+    const ToolRun version = run("--version");
+    const std::string tool_version = version.out.substr(7, version.out.find('\n') - 7);  // after "kdtrav "
+    const std::pair<std::string, std::string> cases[] = {
+        {"version", "version"},
+        {"info", "info " + mesh},
+        {"build", "build " + mesh},
+        {"trace", "trace " + mesh + " --rays rays.bin -o hits.bin"},
+        {"render", "render " + mesh + " -o img.png --size 32x24 --shade cost"},
+        {"demo", "demo " + mesh + " --size 32x24"},
+        {"bench", "bench " + mesh + " --size 16x16 --repeat 1 --variant recursive-direction"},
+        {"verify", "verify " + mesh + " --rays 16 --threads 1"},
+    };
+    for (const auto& [command, args] : cases) {
+        const ToolRun r = run(args + " --json");
+        if (command == "verify" && r.err.find("without the exact oracle") != std::string::npos) continue;
+        ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+        ASSERT_FALSE(r.out.empty()) << args;
+        EXPECT_EQ(r.out.front(), '{') << args;
+        EXPECT_EQ(r.out[r.out.find_last_not_of('\n')], '}') << args;  // one document, nothing after it
+        EXPECT_NE(r.out.find("\"tool_version\": \"" + tool_version + "\""), std::string::npos) << args << "\n" << r.out;
+        EXPECT_NE(r.out.find("\"schema_version\": 1"), std::string::npos) << args;
+        EXPECT_NE(r.out.find("\"command\": \"" + command + "\""), std::string::npos) << args;
+        if (command != "version") {
+            EXPECT_FALSE(r.err.empty()) << args << ": the text report belongs on stderr";
+        }
+    }
+}
+
+// The default command's job: the shaded image and, beside it, the heat map of the
+// traversal work per pixel (with its legend), a different picture.
+TEST_F(ToolTest, DemoWritesTheCostHeatMapBesideTheImage) {
+    const std::string mesh = quoted(write_mesh());
+    const ToolRun r = run("demo " + mesh + " --size 64x48");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("kdtrav-cost.png"), std::string::npos) << r.out;
+    const std::string shaded = read_file(path("kdtrav.png")), cost = read_file(path("kdtrav-cost.png"));
+    const std::string signature("\x89PNG\r\n\x1a\n", 8);
+    ASSERT_GT(cost.size(), 8u);
+    EXPECT_EQ(cost.substr(0, 8), signature);
+    EXPECT_EQ(shaded.substr(0, 8), signature);
+    EXPECT_NE(cost, shaded);
+
+    // -o moves both; the heat map keeps the image's name with -cost.
+    ASSERT_EQ(run("demo " + mesh + " --size 64x48 -o view.png --cost tests").status, 0);
+    EXPECT_TRUE(fs::exists(path("view.png")));
+    EXPECT_TRUE(fs::exists(path("view-cost.png")));
 }
 
 }  // namespace

@@ -91,6 +91,9 @@ ParsedArgs parse_args(const CommandSpec& spec, const std::vector<std::string>& a
         const std::size_t eq = arg.find('=');
         const std::string name = arg.substr(0, eq);
         const OptionSpec* option = find_option(spec, name);
+        // --json is common enough to deserve its own answer where a command has none.
+        if (!option && name == "--json")
+            throw UsageError("option --json: '" + spec.name + "' prints no figures, so it has no JSON output");
         if (!option)
             throw UsageError("unknown option '" + name + "' (options of '" + spec.name + "': " + option_list(spec) +
                              ")");

@@ -1,6 +1,7 @@
 // kdtrav bench: build time and single-threaded traversal speed, the median of K runs,
 // with per-ray statistics from a separate, untimed pass (TraversalStats), and
-// optionally Embree 3 on the same rays in the same run.
+// optionally Embree 3 on the same rays in the same run. CPU time leads every figure: on
+// a shared machine it is the one that does not include waiting for a core.
 #include <algorithm>
 #include <bit>
 #include <iostream>
@@ -10,8 +11,9 @@
 #include "camera.hpp"
 #include "commands.hpp"
 #include "embree_peer.hpp"
-#include "json.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
+#include "progress.hpp"
 #include "ray_file.hpp"
 #include "ray_gen.hpp"
 #include "report.hpp"
@@ -37,14 +39,38 @@ struct Samples {
     std::vector<bench::Seconds> runs;
 
     void add(bench::Seconds s) { runs.push_back(s); }
-    double wall() const { return median(pick(&bench::Seconds::wall)); }
     double cpu() const { return median(pick(&bench::Seconds::cpu)); }
+    double wall() const { return median(pick(&bench::Seconds::wall)); }
     std::vector<double> pick(double bench::Seconds::*member) const {
         std::vector<double> v;
         for (const bench::Seconds& s : runs) v.push_back(s.*member);
         return v;
     }
 };
+
+// One progress bar per timed subject (the builds, a variant, a peer), advanced as its
+// passes finish; the untimed statistics pass also reports within itself. A big mesh
+// takes minutes in all, and this is what shows it is moving. support::Progress draws
+// only when stderr is a terminal, so logs and --json output stay clean.
+class PassProgress {
+public:
+    PassProgress(std::string_view who, std::size_t passes) : bar_(label(who)), passes_(double(passes)) {}
+    void within_pass(double fraction) { bar_.update((done_ + fraction) / passes_); }
+    void pass_done() { bar_.update(++done_ / passes_); }
+
+private:
+    // Padded, so the bars of one run line up under each other.
+    static std::string label(std::string_view who) {
+        std::string s = "bench " + std::string(who);
+        if (s.size() < 30) s.resize(30, ' ');
+        return s;
+    }
+    support::Progress bar_;
+    double passes_, done_ = 0;
+};
+
+// How many rays the statistics pass traces between progress updates.
+constexpr std::size_t kProgressStride = 4096;
 
 struct Rays {
     std::string kind;  // "primary 1024x1024", "random (seed 1)", or the file name
@@ -136,6 +162,7 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
                    int repeat, std::vector<Hit>& reference, std::vector<QueryRun>& out) {
     const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
     std::vector<Hit> hits(rays.size());
+    PassProgress progress(V::name, queries.size() * (1 + repeat));
     for (const Query query : queries) {
         QueryRun run{V::name, false, query, {}, 0, std::nullopt, {}};
         with_query(query, [&]<Query Q>() {
@@ -144,6 +171,7 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             TraversalStats total;
             double stack_sum = 0;
             for (std::size_t i = 0; i < rays.size(); ++i) {
+                if (i % kProgressStride == 0) progress.within_pass(double(i) / rays.size());
                 TraversalStats s;
                 TriangleIntersector intersector(scene.triangles, rays[i]);
                 (void)V::template trace<Q>(prepared.data, rays[i], intersector, s);
@@ -164,10 +192,13 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             p.stack_max = total.stack_high_water;
             p.step_bound = V::max_steps(prepared.data);
             run.per_ray = p;
+            progress.pass_done();
             NullObserver null;
-            for (int k = 0; k < repeat; ++k)
+            for (int k = 0; k < repeat; ++k) {
                 run.time.add(
                     bench::time_of([&] { trace_rays<V, Q>(prepared.data, scene.triangles, rays, hits, null); }));
+                progress.pass_done();
+            }
         });
         run.found = count_found(hits);
         if (reference.empty() && query == Query::closest_hit)
@@ -187,17 +218,23 @@ void bench_embree(const support::BuiltScene& scene, std::span<const Ray> rays, c
     std::vector<Hit> hits(rays.size());
     for (const bool robust : {false, true}) {
         const std::string who = robust ? "embree-robust" : "embree";
+        PassProgress progress(who, repeat + queries.size() * (1 + repeat));
         BuildRun build{who, {}, 0};
         for (int k = 0; k < repeat; ++k) {
             if (!peer->build(scene.triangles, robust, error)) throw Failure(error);
             build.time.add(peer->build_seconds());
+            progress.pass_done();
         }
         build.bytes = peer->scene_bytes();
         builds.push_back(build);
         for (const Query query : queries) {
             QueryRun run{who, true, query, {}, 0, std::nullopt, {}};
             (void)peer->trace(rays, query, hits);  // warm-up, untimed, as kdtrav's statistics pass
-            for (int k = 0; k < repeat; ++k) run.time.add(peer->trace(rays, query, hits));
+            progress.pass_done();
+            for (int k = 0; k < repeat; ++k) {
+                run.time.add(peer->trace(rays, query, hits));
+                progress.pass_done();
+            }
             run.found = count_found(hits);
             if (!reference.empty()) run.agreement = compare_hits(reference, hits, query, true);
             runs.push_back(std::move(run));
@@ -236,23 +273,23 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
     const std::size_t n = rays.rays.size();
     out << "kdtrav bench: " << mesh.name << " (" << count(mesh.triangles.size()) << " triangles), " << count(n)
         << " rays (" << rays.kind << "), 1 thread, median of " << repeat << "\n\n";
-    Table b({"build", "wall s", "cpu s", "bytes", "bytes/tri", "cpu time vs kdtrav"});
+    Table b({"build", "cpu s", "wall s", "bytes", "bytes/tri", "cpu time vs kdtrav"});
     const double kd_build = builds.front().time.cpu();
     for (const BuildRun& r : builds)
-        b.add_row({r.who, fixed(r.time.wall(), 3), fixed(r.time.cpu(), 3), byte_size(double(r.bytes)),
+        b.add_row({r.who, fixed(r.time.cpu(), 3), fixed(r.time.wall(), 3), byte_size(double(r.bytes)),
                    fixed(double(r.bytes) / mesh.triangles.size(), 2), ratio(r.time.cpu(), kd_build)});
     b.print(out);
     out << "  kdtrav: " << count(tree.nodes) << " nodes, depth " << tree.depth << ", "
         << fixed(tree.references_per_triangle, 2) << " references/triangle, SAH cost " << fixed(tree.sah_cost, 1)
         << "; bytes are nodes + references" << (with_peer ? "; Embree's are its BVH and leaf triangles" : "") << "\n\n";
 
-    std::vector<std::string> head{"traversal", "query", "Mrays/s", "cpu Mrays/s", "hit %"};
+    std::vector<std::string> head{"traversal", "query", "cpu Mrays/s", "wall Mrays/s", "hit %"};
     if (with_peer) head.insert(head.end(), {"vs embree", "vs robust"});
     head.push_back("agreement");
     Table t(head);
     for (const QueryRun& r : runs) {
-        std::vector<std::string> row{r.who, query_name(r.query), fixed(mrays(n, r.time.wall()), 3),
-                                     fixed(mrays(n, r.time.cpu()), 3), fixed(100.0 * r.found / n, 2)};
+        std::vector<std::string> row{r.who, query_name(r.query), fixed(mrays(n, r.time.cpu()), 3),
+                                     fixed(mrays(n, r.time.wall()), 3), fixed(100.0 * r.found / n, 2)};
         if (with_peer)
             for (const char* peer : {"embree", "embree-robust"}) {
                 const std::optional<double> x = speed_ratio(runs, r, peer);
@@ -262,7 +299,7 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
         t.add_row(row);
     }
     t.print(out);
-    out << "  Mrays/s from the median wall time, cpu Mrays/s from the median process CPU time\n";
+    out << "  cpu Mrays/s from the median process CPU time, wall Mrays/s from the median wall time\n";
     if (with_peer)
         out << "  vs embree: kdtrav speed / Embree speed on the same rays, from CPU time (above 1: kdtrav faster)\n";
     out << "  agreement: closest hits compared with the first variant's (t bits and prim); any-hit: hit or miss\n\n";
@@ -282,12 +319,12 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
 }
 
 void write_samples(JsonWriter& j, const Samples& s) {
-    j.field("median_wall_seconds", s.wall()).field("median_cpu_seconds", s.cpu());
-    j.key("wall_seconds").begin_array();
-    for (const bench::Seconds& r : s.runs) j.value(r.wall);
-    j.end_array();
+    j.field("median_cpu_seconds", s.cpu()).field("median_wall_seconds", s.wall());
     j.key("cpu_seconds").begin_array();
     for (const bench::Seconds& r : s.runs) j.value(r.cpu);
+    j.end_array();
+    j.key("wall_seconds").begin_array();
+    for (const bench::Seconds& r : s.runs) j.value(r.wall);
     j.end_array();
 }
 
@@ -296,15 +333,10 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
                 const std::vector<std::string>& notes) {
     const std::size_t n = rays.rays.size();
     JsonWriter j(out);
-    j.begin_object();
+    begin_document(j, "bench");
     j.field("mesh", mesh.name).field("triangles", mesh.triangles.size());
     j.field("rays", n).field("ray_kind", rays.kind).field("repeat", repeat).field("threads", 1);
-    j.key("tree").begin_object();
-    j.field("method", tree.method).field("nodes", tree.nodes).field("inner_nodes", tree.inner_nodes);
-    j.field("leaves", tree.leaves).field("empty_leaves", tree.empty_leaves).field("depth", tree.depth);
-    j.field("references", tree.references).field("references_per_triangle", tree.references_per_triangle);
-    j.field("sah_cost", tree.sah_cost).field("bytes", tree.bytes).field("bytes_per_triangle", tree.bytes_per_triangle);
-    j.end_object();
+    write_tree_summary(j, tree);
     j.key("builds").begin_array();
     for (const BuildRun& b : builds) {
         j.begin_object().field("who", b.who);
@@ -317,7 +349,7 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
     for (const QueryRun& r : runs) {
         j.begin_object().field("who", r.who).field("peer", r.peer).field("query", query_name(r.query));
         write_samples(j, r.time);
-        j.field("mrays_per_second", mrays(n, r.time.wall())).field("cpu_mrays_per_second", mrays(n, r.time.cpu()));
+        j.field("cpu_mrays_per_second", mrays(n, r.time.cpu())).field("wall_mrays_per_second", mrays(n, r.time.wall()));
         j.field("hits", r.found);
         if (r.agreement.compared) {
             j.key("agreement").begin_object().field("differ", r.agreement.differ);
@@ -361,8 +393,8 @@ int cmd_bench(const std::vector<std::string>& args) {
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
          {"--any-hit", "", "", "also time any-hit queries"},
          {"--peer", "", "embree", "trace the same rays with Embree 3 (robust flag off and on)"},
-         {"--json", "", "", "print JSON on stdout (the tables go to stderr)"},
-         method_option()},
+         method_option(),
+         json_option()},
         "Timed passes use NullObserver; per-ray statistics come from a separate pass with TraversalStats."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
@@ -390,10 +422,15 @@ int cmd_bench(const std::vector<std::string>& args) {
     support::BuiltScene scene = build_or_fail(mesh, config, true);
     std::vector<BuildRun> builds{
         {"kdtrav " + std::string(config.method == SplitMethod::binned ? "binned" : "sweep"), {}, 0}};
-    for (int k = 0; k < repeat; ++k) {
-        builds.front().time.add(bench::time_of([&] { scene.result = build(scene.triangles, scene.arena, config); }));
-        if (scene.result.status != Status::ok)
-            throw Failure(mesh.name + ": rebuild failed: " + status_name(scene.result.status));
+    {
+        PassProgress progress(builds.front().who + " builds", repeat);
+        for (int k = 0; k < repeat; ++k) {
+            builds.front().time.add(
+                bench::time_of([&] { scene.result = build(scene.triangles, scene.arena, config); }));
+            if (scene.result.status != Status::ok)
+                throw Failure(mesh.name + ": rebuild failed: " + status_name(scene.result.status));
+            progress.pass_done();
+        }
     }
     const TreeSummary tree = summarize(scene, config);
     builds.front().bytes = tree.bytes;
@@ -414,9 +451,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     if (with_peer) bench_embree(scene, rays.rays, queries, repeat, reference, builds, runs);
     if (with_peer) notes.push_back(bench::embree_description() + ", device threads=1, default build quality");
 
-    print_tables(parsed.flag("--json") ? std::cerr : std::cout, mesh, rays, repeat, tree, builds, runs, with_peer,
-                 notes);
-    if (parsed.flag("--json")) print_json(std::cout, mesh, rays, repeat, tree, builds, runs, notes);
+    print_tables(text_stream(parsed), mesh, rays, repeat, tree, builds, runs, with_peer, notes);
+    if (wants_json(parsed)) print_json(std::cout, mesh, rays, repeat, tree, builds, runs, notes);
     return kExitOk;
 }
 

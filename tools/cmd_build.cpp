@@ -3,14 +3,19 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "report.hpp"
 
 namespace kdtrav::tool {
 
 int cmd_build(const std::vector<std::string>& args) {
-    const CommandSpec spec{
-        "build", {"MESH"}, 1, "Build a kd-tree over MESH; print the build time and statistics.", {method_option()}, ""};
+    const CommandSpec spec{"build",
+                           {"MESH"},
+                           1,
+                           "Build a kd-tree over MESH; print the build time and statistics.",
+                           {method_option(), json_option()},
+                           ""};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
@@ -19,8 +24,16 @@ int cmd_build(const std::vector<std::string>& args) {
     const BuildConfig config = build_config_from(parsed);
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    std::cout << mesh.name << "\n";
-    print_tree_summary(std::cout, summarize(scene, config), true);
+    const TreeSummary tree = summarize(scene, config);
+    std::ostream& out = text_stream(parsed);
+    out << mesh.name << "\n";
+    print_tree_summary(out, tree, true);
+    if (wants_json(parsed)) {
+        JsonWriter j(std::cout);
+        begin_document(j, "build").field("mesh", mesh.name);
+        write_tree_summary(j, tree);
+        j.end_object();
+    }
     return kExitOk;
 }
 

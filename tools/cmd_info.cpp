@@ -3,6 +3,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "report.hpp"
 
@@ -14,7 +15,7 @@ int cmd_info(const std::vector<std::string>& args) {
                            1,
                            "Tree statistics of MESH's kd-tree: nodes, leaves, depth, references, SAH cost, bytes, "
                            "and each variant's auxiliary bytes.",
-                           {method_option()},
+                           {method_option(), json_option()},
                            ""};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
@@ -24,10 +25,19 @@ int cmd_info(const std::vector<std::string>& args) {
     const BuildConfig config = build_config_from(parsed);
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    std::cout << mesh.name << "\n";
-    print_tree_summary(std::cout, summarize(scene, config), false);
-    std::cout << "\nauxiliary memory per variant (beyond nodes and references)\n";
-    print_variant_memory(std::cout, scene);
+    const TreeSummary tree = summarize(scene, config);
+    std::ostream& out = text_stream(parsed);
+    out << mesh.name << "\n";
+    print_tree_summary(out, tree, false);
+    out << "\nauxiliary memory per variant (beyond nodes and references)\n";
+    print_variant_memory(out, scene);
+    if (wants_json(parsed)) {
+        JsonWriter j(std::cout);
+        begin_document(j, "info").field("mesh", mesh.name);
+        write_tree_summary(j, tree);
+        write_variant_memory(j, scene);
+        j.end_object();
+    }
     return kExitOk;
 }
 

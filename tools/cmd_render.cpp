@@ -1,10 +1,13 @@
-// kdtrav render MESH -o FILE.png: an image of the mesh through the framing camera.
+// kdtrav render MESH -o FILE.png: an image of the mesh through the framing camera, shaded
+// as a surface or as a heat map of the traversal work per pixel.
 #include <iostream>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "render.hpp"
+#include "report.hpp"
 #include "table.hpp"
 #include "tracing.hpp"
 
@@ -18,9 +21,15 @@ int cmd_render(const std::vector<std::string>& args) {
                            {{"--out", "-o", "FILE.png", "image file to write", true},
                             {"--size", "", "WxH", "image size (default 800x600)"},
                             variant_option(),
-                            {"--shade", "", "normal|distance", "color by surface normal (default) or hit distance"},
-                            method_option()},
-                           ""};
+                            shade_option(),
+                            cost_option(),
+                            method_option(),
+                            json_option()},
+                           "--shade cost colors every pixel by its ray's traversal work with the chosen variant, from\n"
+                           "the image's minimum to its 99th percentile (viridis: dark blue low, yellow high; higher\n"
+                           "counts share the top color and the legend's top label reads N+), with a legend bar in the\n"
+                           "bottom-left corner. Steps are inner nodes plus leaves entered (what the step bounds limit);\n"
+                           "tests are ray/triangle intersection tests. --cost applies to --shade cost only."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
@@ -29,26 +38,28 @@ int cmd_render(const std::vector<std::string>& args) {
     const std::string out_path = parsed.required("--out");
     const ImageSize size = parse_size(parsed.string_or("--size", "800x600"), "--size");
     const std::string variant = variant_from(parsed);
-    const Shade shade =
-        parsed.choice("--shade", {"normal", "distance"}, "normal") == "distance" ? Shade::distance : Shade::normal;
+    const Shade shade = shade_from(parsed, Shade::normal);
+    const CostMetric metric = cost_metric_from(parsed, shade);
     const BuildConfig config = build_config_from(parsed);
 
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    const RenderResult r =
-        render(scene, variant, frame_box(bounds_of(scene.triangles), size.width, size.height), shade);
-    std::string error;
-    if (!support::write_png(r.image, out_path, error)) throw Failure(error);
+    const View view = trace_view(scene, variant, frame_box(bounds_of(scene.triangles), size.width, size.height));
+    const std::vector<WrittenImage> images{
+        write_image(shade_view(scene, variant, view, shade, metric), out_path, shade, metric)};
 
     Table t;
-    t.add_row({"image", out_path + " (" + std::to_string(size.width) + "x" + std::to_string(size.height) + ")"});
     t.add_row({"triangles", count(scene.triangles.size())});
-    t.add_row({"build time", fixed(scene.build_seconds, 3) + " s"});
-    t.add_row({"variant", variant});
-    t.add_row({"rays", count(r.rays) + " (" + fixed(r.rays ? 100.0 * r.hits / r.rays : 0.0, 1) + "% hit)"});
-    t.add_row({"trace time", fixed(r.trace_seconds, 3) + " s"});
-    t.add_row({"rays per second", fixed(r.trace_seconds > 0 ? r.rays / r.trace_seconds / 1e6 : 0.0, 3) + " M"});
-    t.print(std::cout);
+    t.add_row({"build time", fixed(scene.build_seconds, 3) + " s wall"});
+    add_render_rows(t, variant, view, images);
+    t.print(text_stream(parsed));
+    if (wants_json(parsed)) {
+        JsonWriter j(std::cout);
+        begin_document(j, "render").field("mesh", mesh.name);
+        write_tree_summary(j, summarize(scene, config));
+        write_render(j, variant, view, images);
+        j.end_object();
+    }
     return kExitOk;
 }
 

@@ -4,6 +4,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "ray_file.hpp"
 #include "table.hpp"
@@ -22,7 +23,8 @@ int cmd_trace(const std::vector<std::string>& args) {
           "hit file to write: 8-byte records t:float32 prim:uint32, prim 0xFFFFFFFF on a miss", true},
          variant_option(),
          {"--any-hit", "", "", "any-hit queries: stop at the first hit found (t and prim of that hit)"},
-         method_option()},
+         method_option(),
+         json_option()},
         "prim is the triangle's index in mesh file order. Malformed rays (NaN or infinite components, a zero\n"
         "direction, tmin > tmax or tmin < 0) are answered as misses."};
     const ParsedArgs parsed = parse_args(spec, args);
@@ -42,7 +44,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
     std::vector<Hit> hits;
-    const double seconds = trace_batch(scene, variant, query, rays, hits);
+    const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits);
     if (!support::write_hits(out_path, hits, error)) throw Failure(error);
 
     std::size_t found = 0, malformed = 0;
@@ -50,16 +52,27 @@ int cmd_trace(const std::vector<std::string>& args) {
         found += hits[i].found();
         malformed += !is_well_formed(rays[i]);
     }
+    const auto mrays = [&](double s) { return s > 0 ? rays.size() / s / 1e6 : 0.0; };
     Table t;
     t.add_row({"rays", count(rays.size())});
     t.add_row({"hits", count(found)});
     if (malformed) t.add_row({"malformed rays (misses)", count(malformed)});
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
-    t.add_row({"build time", fixed(scene.build_seconds, 3) + " s"});
-    t.add_row({"trace time", fixed(seconds, 3) + " s"});
-    t.add_row({"rays per second", fixed(seconds > 0 ? rays.size() / seconds / 1e6 : 0.0, 3) + " M"});
+    t.add_row({"build time", fixed(scene.build_seconds, 3) + " s wall"});
+    t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
+    t.add_row({"rays per second",
+               fixed(mrays(seconds.cpu), 3) + " M (CPU), " + fixed(mrays(seconds.wall), 3) + " M (wall)"});
     t.add_row({"hit file", out_path});
-    t.print(std::cout);
+    t.print(text_stream(parsed));
+    if (wants_json(parsed)) {
+        JsonWriter j(std::cout);
+        begin_document(j, "trace").field("mesh", mesh.name).field("triangles", mesh.triangles.size());
+        j.field("variant", variant).field("query", query_name(query)).field("rays", rays.size());
+        j.field("hits", found).field("malformed_rays", malformed).field("build_wall_seconds", scene.build_seconds);
+        j.field("trace_cpu_seconds", seconds.cpu).field("trace_wall_seconds", seconds.wall);
+        j.field("cpu_mrays_per_second", mrays(seconds.cpu)).field("wall_mrays_per_second", mrays(seconds.wall));
+        j.field("hit_file", out_path).end_object();
+    }
     return kExitOk;
 }
 

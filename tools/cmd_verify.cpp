@@ -1,6 +1,7 @@
 // kdtrav verify: random and adversarial rays on a real mesh, every answer judged by the
 // exact oracle against the robustness contract (docs/verification.md).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "errors.hpp"
+#include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "table.hpp"
 
@@ -135,21 +137,90 @@ std::vector<verify::Tally> check_rays(const verify::Checker<List>& checker, cons
     return merged;
 }
 
+// What the command line asked for.
+struct Request {
+    std::string mesh_arg;  // as given, for the reproducer; empty for the default scene
+    std::size_t rays = 0;
+    std::uint64_t seed = 0;
+    std::size_t threads = 1;
+    std::string variant;  // a name or "all"
+    bool json = false;
+};
+
+struct Seconds {
+    double build = 0, tree = 0, rays = 0;
+};
+
+void write_violations(JsonWriter& j, const verify::Tally& t) {
+    for (const verify::Violation& v : t.violations)
+        j.begin_object()
+            .field("property", verify::property_name(v.property))
+            .field("variant", v.variant)
+            .field("detail", v.detail)
+            .end_object();
+}
+
+// Every property the tally checked, as {"SC": n, ...}: `counts` is checked or violated.
+void write_counts(JsonWriter& j, std::string_view key, const verify::Tally& t,
+                  const std::array<std::uint64_t, verify::kPropertyCount>& counts) {
+    j.key(key).begin_object();
+    for (int p = 0; p < verify::kPropertyCount; ++p)
+        if (t.checked[p]) j.field(verify::property_name(static_cast<verify::Property>(p)), counts[p]);
+    j.end_object();
+}
+
+void write_json(std::ostream& out, const support::Mesh& mesh, const Request& request,
+                const std::vector<std::string>& names, const verify::Tally& builder,
+                const std::vector<verify::Tally>& per_variant, std::uint64_t violations, const Seconds& seconds) {
+    using verify::Property;
+    JsonWriter j(out);
+    begin_document(j, "verify").field("mesh", mesh.name).field("triangles", mesh.triangles.size());
+    j.field("rays", request.rays).field("seed", request.seed).field("threads", request.threads);
+    j.key("builder").begin_object();
+    j.field("rc_pairs", builder.checked[static_cast<int>(Property::RC)]);
+    j.field("rc_violations", builder.violated[static_cast<int>(Property::RC)]);
+    j.field("pr_refusals", builder.violated[static_cast<int>(Property::PR)]);
+    j.end_object();
+    j.key("variants").begin_array();
+    for (std::size_t v = 0; v < names.size(); ++v) {
+        const verify::Tally& t = per_variant[v];
+        j.begin_object().field("name", names[v]).field("queries", t.checked[static_cast<int>(Property::T)]);
+        write_counts(j, "checked", t, t.checked);
+        write_counts(j, "violated", t, t.violated);
+        j.end_object();
+    }
+    j.end_array();
+    j.field("violations", violations);
+    j.key("first_violations").begin_array();
+    write_violations(j, builder);
+    for (const verify::Tally& t : per_variant) write_violations(j, t);
+    j.end_array();
+    j.key("wall_seconds").begin_object();
+    j.field("build_and_prepare", seconds.build).field("rc_and_pr", seconds.tree).field("rays", seconds.rays);
+    j.end_object();
+    j.end_object();
+}
+
 template <class List>
-int verify_with(const support::Mesh& mesh, const std::string& mesh_arg, std::size_t ray_count, std::uint64_t seed,
-                std::size_t threads, const std::string& variant_arg) {
+int verify_with(const support::Mesh& mesh, const Request& request) {
+    const std::size_t ray_count = request.rays, threads = request.threads;
+    const std::uint64_t seed = request.seed;
+    const std::string& mesh_arg = request.mesh_arg;
+    const std::string& variant_arg = request.variant;
+    std::ostream& out = request.json ? std::cerr : std::cout;  // with --json, the text report goes to stderr
     using Clock = std::chrono::steady_clock;
     const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     const auto start = Clock::now();
     const verify::Checker<List> checker(mesh.triangles);
     if (!checker.built()) throw Failure(mesh.name + ": " + checker.build_error());
     const auto names = verify::Checker<List>::variant_names();
-    std::cout << "verify: " << mesh.name << ", " << count(mesh.triangles.size()) << " triangles, "
+    out << "verify: " << mesh.name << ", " << count(mesh.triangles.size()) << " triangles, "
               << count(checker.scene().tree().nodes.size()) << " nodes, depth " << checker.scene().tree().depth
               << "; " << names.size() << " variant(s), " << count(ray_count) << " rays, seed " << seed << ", " << threads
               << " thread(s)\n";
 
-    const double build_seconds = since(start);
+    Seconds seconds;
+    seconds.build = since(start);
     const auto tree_start = Clock::now();
     verify::Tally builder;
     {
@@ -157,13 +228,13 @@ int verify_with(const support::Mesh& mesh, const std::string& mesh_arg, std::siz
         checker.check_tree(builder);
         progress.update(1.0);
     }
-    const double tree_seconds = since(tree_start);
+    seconds.tree = since(tree_start);
     const auto rays_start = Clock::now();
     std::vector<Ray> rays;  // made up front, in order, so a seed names the same rays for any thread count
     Random rng(seed);
     for (std::size_t i = 0; i < ray_count; ++i) rays.push_back(make_ray(i, rng, checker.scene()));
     const std::vector<verify::Tally> per_variant = check_rays(checker, rays, names.size(), threads);
-    const double ray_seconds = since(rays_start);
+    seconds.rays = since(rays_start);
 
     using verify::Property;
     const Property shown[] = {Property::SC, Property::PC, Property::D, Property::T, Property::AH, Property::BR};
@@ -179,25 +250,26 @@ int verify_with(const support::Mesh& mesh, const std::string& mesh_arg, std::siz
         table.add_row(row);
         violations += t.total_violations();
     }
-    table.print(std::cout);
-    std::cout << "RC (builder): " << count(builder.checked[static_cast<int>(Property::RC)]) << " leaf/triangle pairs, "
+    table.print(out);
+    out << "RC (builder): " << count(builder.checked[static_cast<int>(Property::RC)]) << " leaf/triangle pairs, "
               << count(builder.violated[static_cast<int>(Property::RC)]) << " violations; PR: "
               << count(builder.violated[static_cast<int>(Property::PR)]) << " refusals\n";
-    std::cout << "queries count closest-hit and any-hit runs of each ray (T is checked for both)\n"
-              << "wall time: build and prepare " << fixed(build_seconds, 1) << " s, RC and PR " << fixed(tree_seconds, 1)
-              << " s, rays " << fixed(ray_seconds, 1) << " s (" << fixed(1e3 * ray_seconds / ray_count, 2)
+    out << "queries count closest-hit and any-hit runs of each ray (T is checked for both)\n"
+              << "wall time: build and prepare " << fixed(seconds.build, 1) << " s, RC and PR " << fixed(seconds.tree, 1)
+              << " s, rays " << fixed(seconds.rays, 1) << " s (" << fixed(1e3 * seconds.rays / ray_count, 2)
               << " ms per ray, all variants)\n";
+    if (request.json) write_json(std::cout, mesh, request, names, builder, per_variant, violations, seconds);
     if (violations == 0) {
-        std::cout << "no violations\n";
+        out << "no violations\n";
         return kExitOk;
     }
-    std::cout << violations << " violation(s). Reproduce with: kdtrav verify "
+    out << violations << " violation(s). Reproduce with: kdtrav verify "
               << (mesh_arg.empty() ? "" : mesh_arg + " ") << "--variant " << variant_arg << " --rays " << ray_count
               << " --seed " << seed << "\nFirst violations (rays as C++ initialisers, hexfloats):\n"
               << builder.summary();
     for (const auto& t : per_variant)
         for (const auto& v : t.violations)
-            std::cout << "[" << verify::property_name(v.property) << "] " << v.variant << ": " << v.detail << "\n";
+            out << "[" << verify::property_name(v.property) << "] " << v.variant << ": " << v.detail << "\n";
     return kExitFailure;
 }
 
@@ -213,7 +285,8 @@ int cmd_verify(const std::vector<std::string>& args) {
         {{"--variant", "", "NAME|all", "variant to check (default: all)"},
          {"--rays", "", "N", "number of rays (default 2000)"},
          {"--seed", "", "S", "seed of the ray generator (default 1)"},
-         {"--threads", "", "N", "threads checking rays (default: one per core); the result does not depend on it"}},
+         {"--threads", "", "N", "threads checking rays (default: one per core); the result does not depend on it"},
+         json_option()},
         "Rays: uniform, through vertices, along edges, axis-aligned with signed zeros, from split planes,\n"
         "and every 64th ray malformed (NaN, zero direction, tmin > tmax).\n"
         "Properties (docs/verification.md): SC segment coverage, RC reference completeness, PC primitive\n"
@@ -226,19 +299,18 @@ int cmd_verify(const std::vector<std::string>& args) {
         return kExitOk;
     }
 #if KDTRAV_HAVE_VERIFY
-    const std::string mesh_arg = parsed.positionals.empty() ? "" : parsed.positionals[0];
-    const std::size_t rays = parsed.integer("--rays", 2000, 1, 100000000);
-    const std::uint64_t seed = parsed.integer("--seed", 1, 0, ~std::uint64_t{0});
-    const std::string variant = parsed.string_or("--variant", "all");
-    const std::size_t threads =
-        parsed.integer("--threads", std::max(1u, std::thread::hardware_concurrency()), 1, 256);
-    const support::Mesh mesh = load_input_mesh(mesh_arg);
-    if (variant == "all") return verify_with<Variants>(mesh, mesh_arg, rays, seed, threads, variant);
+    Request request;
+    request.mesh_arg = parsed.positionals.empty() ? "" : parsed.positionals[0];
+    request.rays = parsed.integer("--rays", 2000, 1, 100000000);
+    request.seed = parsed.integer("--seed", 1, 0, ~std::uint64_t{0});
+    request.variant = parsed.string_or("--variant", "all");
+    request.threads = parsed.integer("--threads", std::max(1u, std::thread::hardware_concurrency()), 1, 256);
+    request.json = wants_json(parsed);
+    const support::Mesh mesh = load_input_mesh(request.mesh_arg);
+    if (request.variant == "all") return verify_with<Variants>(mesh, request);
     int status = kExitOk;
-    if (!with_variant(variant, [&]<class V>() {
-            status = verify_with<VariantList<V>>(mesh, mesh_arg, rays, seed, threads, variant);
-        }))
-        throw UsageError("--variant: no variant named '" + variant + "' (see kdtrav variants)");
+    if (!with_variant(request.variant, [&]<class V>() { status = verify_with<VariantList<V>>(mesh, request); }))
+        throw UsageError("--variant: no variant named '" + request.variant + "' (see kdtrav variants)");
     return status;
 #else
     std::cerr << "kdtrav verify: this kdtrav was built without the exact oracle (configure with KDTRAV_VERIFY=ON)\n";

@@ -18,5 +18,6 @@ int cmd_trace(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_variants(const std::vector<std::string>& args);
 int cmd_verify(const std::vector<std::string>& args);
+int cmd_version(const std::vector<std::string>& args);
 
 }  // namespace kdtrav::tool

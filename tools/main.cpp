@@ -20,7 +20,8 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"demo", cmd_demo, "build, render (kdtrav.png) and time the built-in scene; what `kdtrav` alone does"},
+    {"demo", cmd_demo,
+     "build, render (kdtrav.png, cost heat map kdtrav-cost.png) and time the built-in scene; what `kdtrav` alone does"},
     {"build", cmd_build, "build a kd-tree over a mesh and print the build time and tree statistics"},
     {"info", cmd_info, "tree statistics and memory of a mesh's kd-tree, with each variant's auxiliary bytes"},
     {"render", cmd_render, "render a mesh to a PNG image"},
@@ -29,6 +30,7 @@ constexpr Command kCommands[] = {
     {"bench", cmd_bench, "benchmark build and traversal (median of repeated runs), optionally against Embree"},
     {"variants", cmd_variants, "list the registered traversal variants"},
     {"verify", cmd_verify, "check every variant against the robustness contract with the exact oracle"},
+    {"version", cmd_version, "print the version (also: kdtrav --version)"},
 };
 
 void print_usage(std::ostream& out) {
@@ -39,6 +41,7 @@ void print_usage(std::ostream& out) {
     for (const Command& c : kCommands)
         out << "  " << c.name << std::string(width - std::strlen(c.name) + 2, ' ') << c.summary << "\n";
     out << "\nMESH is a .ply or .obj file, or @default for the built-in scene.\n"
+           "Commands that print figures take --json (a JSON document on stdout).\n"
            "'kdtrav COMMAND --help' describes a command's options.\n";
 }
 
@@ -81,6 +84,7 @@ int dispatch(const std::vector<std::string>& argv) {
         std::cerr << "kdtrav help: unknown command '" << rest.front() << "'\n";
         return kExitUsage;
     }
+    if (name == "--version") return run(*find_command("version"), rest);
     if (const Command* c = find_command(name)) return run(*c, rest);
     std::cerr << "kdtrav: unknown command '" << name << "'\n\n";
     print_usage(std::cerr);

@@ -4,6 +4,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "json.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"
 
@@ -19,15 +20,19 @@ struct TreeSummary {
     double sah_cost = 0.0;
     std::uint64_t bytes = 0;  // nodes (8 bytes each) + references (4 bytes each)
     double bytes_per_triangle = 0.0;
-    double build_seconds = 0.0;
+    double build_seconds = 0.0;  // wall clock, of the build that made this tree
     bool budget_exhausted = false;
 };
 
 TreeSummary summarize(const support::BuiltScene& scene, const BuildConfig& config);
 
 void print_tree_summary(std::ostream& out, const TreeSummary& s, bool with_build_time);
+// The same figures as a "tree" object, for the JSON documents (docs/format.md).
+void write_tree_summary(JsonWriter& j, const TreeSummary& s);
 
 // V::aux_bytes(tree) of every registered variant, in total and per node.
 void print_variant_memory(std::ostream& out, const support::BuiltScene& scene);
+// The same as a "variants" array of {name, aux_bytes, aux_bytes_per_node, aux_bytes_per_triangle}.
+void write_variant_memory(JsonWriter& j, const support::BuiltScene& scene);
 
 }  // namespace kdtrav::tool

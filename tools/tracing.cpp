@@ -28,20 +28,34 @@ std::string variant_from(const ParsedArgs& args) {
     return name;
 }
 
-double trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query, std::span<const Ray> rays,
-                   std::vector<Hit>& hits) {
+bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
+                           std::span<const Ray> rays, std::vector<Hit>& hits) {
     require_variant(variant);
     hits.assign(rays.size(), Hit{});
-    double seconds = 0.0;
+    bench::Seconds seconds;
     with_variant(variant, [&]<class V>() {
         const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
         NullObserver observer;
         with_query(query, [&]<Query Q>() {
-            seconds =
-                bench::time_of([&] { trace_rays<V, Q>(prepared.data, scene.triangles, rays, hits, observer); }).wall;
+            seconds = bench::time_of([&] { trace_rays<V, Q>(prepared.data, scene.triangles, rays, hits, observer); });
         });
     });
     return seconds;
+}
+
+std::vector<TraversalStats> trace_stats(const support::BuiltScene& scene, std::string_view variant,
+                                        std::span<const Ray> rays) {
+    require_variant(variant);
+    std::vector<TraversalStats> stats(rays.size());
+    with_variant(variant, [&]<class V>() {
+        const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
+        Hit hit;
+        // One ray at a time through trace_rays, so every ray's counters start from zero.
+        for (std::size_t i = 0; i < rays.size(); ++i)
+            trace_rays<V, Query::closest_hit>(prepared.data, scene.triangles, rays.subspan(i, 1), std::span(&hit, 1),
+                                              stats[i]);
+    });
+    return stats;
 }
 
 }  // namespace kdtrav::tool

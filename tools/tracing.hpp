@@ -58,8 +58,14 @@ void with_query(Query query, F&& f) {
 constexpr const char* query_name(Query q) { return q == Query::any_hit ? "any-hit" : "closest-hit"; }
 
 // Prepares the named variant (UsageError if unknown) and traces every ray, single
-// threaded, into hits (resized). Returns the seconds spent tracing (preparation excluded).
-double trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query, std::span<const Ray> rays,
-                   std::vector<Hit>& hits);
+// threaded, into hits (resized). Returns the CPU and wall time spent tracing
+// (preparation excluded).
+bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
+                           std::span<const Ray> rays, std::vector<Hit>& hits);
+
+// Traces every ray closest-hit with the named variant, each with its own TraversalStats:
+// the work of every single ray (the cost heat map). Untimed; the hits are discarded.
+std::vector<TraversalStats> trace_stats(const support::BuiltScene& scene, std::string_view variant,
+                                        std::span<const Ray> rays);
 
 }  // namespace kdtrav::tool
