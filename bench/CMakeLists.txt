@@ -15,7 +15,8 @@ else()
   message(STATUS "kdtrav bench: Embree 3 not found, --peer embree disabled")
 endif()
 
-# docs/results.md, section 2: short-stack steps vs the unlimited stack for N = 1..8, and docs/short_stack.png.
-add_executable(short_stack_sweep short_stack_sweep.cpp plot.cpp)
+# docs/results.md, section 2: short-stack steps vs the unlimited stack for N = 1..8, as
+# markdown and CSV (plot_short_stack.sh draws docs/short_stack.png from the CSV).
+add_executable(short_stack_sweep short_stack_sweep.cpp)
 target_link_libraries(short_stack_sweep PRIVATE kdtrav_support)
 target_compile_options(short_stack_sweep PRIVATE -Wall -Wextra -Werror)

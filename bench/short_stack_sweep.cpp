@@ -15,10 +15,11 @@
 // bit for bit as a check; any difference is reported.
 //
 // Usage:
-//   short_stack_sweep [--png FILE] [--csv FILE]
+//   short_stack_sweep [--csv FILE]
 //       --scene LABEL MESH|@default --rays LABEL RAYS.bin [--rays LABEL RAYS.bin ...]
 //       [--scene ...]
-// Prints markdown tables on stdout; --png draws the extra steps vs N (plot.hpp), --csv the raw counts.
+// Prints markdown tables on stdout; --csv writes the counts, one row per scene, ray set
+// and variant, which bench/plot_short_stack.sh turns into docs/short_stack.png.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -33,7 +34,6 @@
 #include "default_scene.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "mesh.hpp"
-#include "plot.hpp"
 #include "ray_file.hpp"
 #include "scene.hpp"
 
@@ -166,78 +166,33 @@ void print_markdown(std::ostream& out, const std::vector<Row>& rows) {
         << " differ.\n";
 }
 
-void write_csv(const std::string& path, const std::vector<Row>& rows) {
+// extra_steps_percent is the figure the plot draws (steps over recursive-direction's,
+// same scene and rays), so the plotting script needs no arithmetic across rows.
+bool write_csv(const std::string& path, const std::vector<Row>& rows) {
     std::ofstream f(path);
-    f << "scene,rays,ray_count,variant,n,steps,restarts,hits_differ\n";
+    f << "scene,rays,ray_count,variant,n,steps,restarts,hits_differ,extra_steps_percent\n";
     auto line = [&](const Row& r, const char* variant, int n, const Count& c) {
         f << r.scene << "," << r.rays << "," << r.ray_count << "," << variant << "," << n << "," << c.steps << ","
-          << c.restarts << "," << c.differ << "\n";
+          << c.restarts << "," << c.differ << "," << fixed(100.0 * (ratio(c, r) - 1.0), 4) << "\n";
     };
     for (const Row& r : rows) {
         line(r, "recursive-direction", 0, r.recursive);
         line(r, "sequential", 0, r.sequential);
         line(r, "pushdown", 0, r.pushdown);
-        for (std::uint32_t i = 0; i < kMaxN; ++i) {
+        // Each variant's N = 1..8 on adjacent rows: a plotted curve is one run of rows.
+        for (std::uint32_t i = 0; i < kMaxN; ++i)
             line(r, "short-stack-pushdown", static_cast<int>(i + 1), r.pushdown_n[i]);
+        for (std::uint32_t i = 0; i < kMaxN; ++i)
             line(r, "short-stack-restart", static_cast<int>(i + 1), r.restart_n[i]);
-        }
     }
-}
-
-// Extra steps in percent, on a log axis from 0.01% to the decade above the largest value:
-// the excess falls roughly geometrically with N, and Horn et al.'s 3% is one line across.
-LinePlot extra_steps_plot(const std::vector<Row>& rows, bool pushdown, const std::string& title) {
-    static constexpr Color kSceneColors[] = {{200, 40, 40}, {30, 90, 200}, {20, 140, 60}, {150, 60, 170},
-                                             {220, 130, 0}, {0, 150, 160}};
-    constexpr double kFloor = 0.01;  // percent; smaller excesses (or none) are drawn on the floor
-    LinePlot plot;
-    plot.title = title;
-    plot.x_label = "N = SHORT-STACK ENTRIES";
-    plot.y_label = "EXTRA STEPS VS RECURSIVE-DIRECTION, LOG (<=0.01% AT BOTTOM)";
-    plot.x_min = 1;
-    plot.x_max = kMaxN;
-    plot.x_step = 1;
-    plot.log_y = true;
-    plot.y_suffix = "%";
-    double largest = 10;
-    std::vector<std::string> scenes;
-    for (const Row& r : rows) {
-        std::size_t k = 0;
-        while (k < scenes.size() && scenes[k] != r.scene) ++k;
-        if (k == scenes.size()) scenes.push_back(r.scene);
-        Series s{r.scene + " " + r.rays, kSceneColors[k % std::size(kSceneColors)], r.rays != rows.front().rays, {},
-                 {}};
-        for (std::uint32_t i = 0; i < kMaxN; ++i) {
-            s.x.push_back(i + 1);
-            s.y.push_back(std::max(kFloor, 100.0 * (ratio(pushdown ? r.pushdown_n[i] : r.restart_n[i], r) - 1.0)));
-            largest = std::max(largest, s.y.back());
-        }
-        plot.series.push_back(std::move(s));
-    }
-    plot.y_min = kFloor;
-    plot.y_max = std::pow(10.0, std::ceil(std::log10(largest) - 1e-9));
-    plot.references.push_back({3.0, "HORN ET AL.: FEWER THAN 3% MORE", {90, 90, 90}});
-    return plot;
-}
-
-bool write_plot(const std::string& path, const std::vector<Row>& rows) {
-    constexpr int kPanelWidth = 780, kHeight = 640, kScale = 2;
-    Canvas canvas(2 * kPanelWidth, kHeight, kWhite);
-    draw_line_plot(canvas, extra_steps_plot(rows, true, "SHORT STACK WITH PUSH-DOWN"), 10, 10, kPanelWidth - 20,
-                   kHeight - 20, kScale);
-    draw_line_plot(canvas, extra_steps_plot(rows, false, "SHORT STACK WITH RESTART FROM THE ROOT"), kPanelWidth + 10, 10,
-                   kPanelWidth - 20, kHeight - 20, kScale);
-    std::string error;
-    if (!support::write_png(canvas.image(), path, error)) {
-        std::cerr << "short_stack_sweep: " << error << "\n";
-        return false;
-    }
-    return true;
+    f.close();
+    if (!f) std::cerr << "short_stack_sweep: cannot write " << path << "\n";
+    return static_cast<bool>(f);
 }
 
 [[noreturn]] void usage(const char* why) {
     std::cerr << "short_stack_sweep: " << why
-              << "\nusage: short_stack_sweep [--png FILE] [--csv FILE] --scene LABEL MESH|@default "
+              << "\nusage: short_stack_sweep [--csv FILE] --scene LABEL MESH|@default "
                  "--rays LABEL RAYS.bin [--rays LABEL RAYS.bin ...] [--scene ...]\n";
     std::exit(2);
 }
@@ -253,7 +208,7 @@ support::Mesh load(const std::string& path) {
 }
 
 int run(int argc, char** argv) {
-    std::string png, csv;
+    std::string csv;
     std::vector<Row> rows;
     support::BuiltScene scene;
     std::string scene_label;
@@ -264,9 +219,7 @@ int run(int argc, char** argv) {
             if (i + 1 >= argc) usage(("missing value after " + a).c_str());
             return argv[++i];
         };
-        if (a == "--png") {
-            png = next();
-        } else if (a == "--csv") {
+        if (a == "--csv") {
             csv = next();
         } else if (a == "--scene") {
             scene_label = next();
@@ -297,9 +250,7 @@ int run(int argc, char** argv) {
     }
     if (rows.empty()) usage("nothing to measure");
     print_markdown(std::cout, rows);
-    if (!csv.empty()) write_csv(csv, rows);
-    if (!png.empty() && !write_plot(png, rows)) return 1;
-    return 0;
+    return csv.empty() || write_csv(csv, rows) ? 0 : 1;
 }
 
 }  // namespace
