@@ -11,26 +11,31 @@ endif()
 
 option(KDTRAV_TESTS "Build the GoogleTest suite" ON)
 option(KDTRAV_TOOLS "Build the kdtrav command-line tool and the bench" ON)
-option(KDTRAV_VERIFY "Build the exact oracle and property tests (CGAL, Boost, RapidCheck)" ON)
+option(KDTRAV_VERIFY "Build the exact oracle (CGAL, Boost) for `kdtrav verify`, and with KDTRAV_TESTS its property tests (RapidCheck)" ON)
 option(KDTRAV_FUZZ "Build libFuzzer harnesses (clang only); replay drivers are always built with tests" OFF)
 
 # The library: freestanding-minded, no exceptions, no RTTI, no FMA contraction, so
-# results are the same bits on every target (DESIGN.md section 4, determinism).
+# results are the same bits on every target (docs/firmware.md, docs/robustness.md).
 add_subdirectory(lib)
 
-if(KDTRAV_TOOLS OR KDTRAV_TESTS)
+# Dependencies run one way, and each directory is added after what it uses, so every
+# target exists when it is linked: lib <- support <- verify <- tools <- bench, tests, fuzz.
+if(KDTRAV_TESTS)
+  enable_testing()
+endif()
+if(KDTRAV_TOOLS OR KDTRAV_TESTS OR KDTRAV_FUZZ)
   add_subdirectory(support)
+  if(KDTRAV_VERIFY)
+    add_subdirectory(verify)  # kdtrav_verify, if CGAL and Boost are found
+  endif()
 endif()
 if(KDTRAV_TOOLS)
   add_subdirectory(tools)
+  add_subdirectory(bench)   # drives the tool; the tool never uses bench/
 endif()
 if(KDTRAV_TESTS)
-  enable_testing()
   add_subdirectory(tests)
-  if(KDTRAV_VERIFY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verify/CMakeLists.txt)
-    add_subdirectory(verify)
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
-    add_subdirectory(fuzz)
-  endif()
+endif()
+if(KDTRAV_TESTS OR KDTRAV_FUZZ)
+  add_subdirectory(fuzz)
 endif()

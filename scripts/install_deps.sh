@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages kdtrav needs. Usage: scripts/install_deps.sh run|test
-#   run:  what building the library and the `kdtrav` tool needs (Embree for --peer)
-#   test: everything the test suite uses: GoogleTest, CGAL, Boost, RapidCheck, clang-14
-#         with libFuzzer, the arm-none-eabi toolchain and QEMU for the firmware check
+# Installs the Debian 12 packages kdtrav needs. Usage: scripts/install_deps.sh run|verify|test
+#   run:    what building the library and the `kdtrav` tool needs (Embree for --peer)
+#   verify: run, plus the exact oracle of `kdtrav verify` (CGAL, Boost, GMP, MPFR)
+#   test:   everything the test suite uses: GoogleTest, CGAL, Boost, RapidCheck, clang-14
+#           with libFuzzer, the arm-none-eabi toolchain and QEMU for the firmware check
 set -euo pipefail
 kind=${1:-test}
 run_pkgs=(cmake ninja-build g++ libembree-dev)
-test_pkgs=("${run_pkgs[@]}" libgtest-dev libcgal-dev librapidcheck-dev libboost-dev libgmp-dev libmpfr-dev
+verify_pkgs=("${run_pkgs[@]}" libcgal-dev libboost-dev libgmp-dev libmpfr-dev)
+test_pkgs=("${verify_pkgs[@]}" libgtest-dev librapidcheck-dev
            clang-14 libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
            libstdc++-arm-none-eabi-newlib qemu-system-arm)
 case "$kind" in
   run) pkgs=("${run_pkgs[@]}") ;;
+  verify) pkgs=("${verify_pkgs[@]}") ;;
   test) pkgs=("${test_pkgs[@]}") ;;
-  *) echo "usage: $0 run|test" >&2; exit 2 ;;
+  *) echo "usage: $0 run|verify|test" >&2; exit 2 ;;
 esac
 sudo=""
 [ "$(id -u)" = 0 ] || sudo=sudo

@@ -32,3 +32,10 @@ if(TARGET test_builder)
     target_compile_definitions(test_builder PRIVATE KDTRAV_TEST_HAVE_CGAL)
   endif()
 endif()
+
+# tests/test_tool.cpp runs the binary; tools/ is added before tests/ (top-level
+# CMakeLists.txt), so the tool target exists here when it is built.
+if(TARGET test_tool AND TARGET kdtrav_tool)
+  add_dependencies(test_tool kdtrav_tool)
+  target_compile_definitions(test_tool PRIVATE KDTRAV_TOOL_PATH="$<TARGET_FILE:kdtrav_tool>")
+endif()

@@ -2,12 +2,23 @@
 #
 # One file per subcommand (cmd_*.cpp, picked up by the glob, so a new command is a new
 # file plus one row of the table in main.cpp), and helpers shared by several commands.
+# Added after verify/ and before bench/ and tests/ (top-level CMakeLists.txt), so what
+# it links exists, and what uses it can refer to kdtrav_tool.
 
-# The Embree peer of `kdtrav bench --peer embree` lives in bench/. The top-level
-# CMakeLists.txt does not add bench/, so it is added from here (guarded, in case it is
-# added at the top level later).
-if(NOT TARGET kdtrav_embree_peer)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench ${PROJECT_BINARY_DIR}/bench)
+# The Embree peer of `kdtrav bench --peer embree` (peer/): Embree 3 is optional, a
+# performance baseline only (TOOLCHAIN.md section 1). Without Embree the peer still
+# builds and reports "built without Embree", so the tool does not depend on it.
+find_package(embree 3 QUIET)
+add_library(kdtrav_embree_peer STATIC peer/embree_peer.cpp)
+target_include_directories(kdtrav_embree_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "peer/embree_peer.hpp", "stopwatch.hpp"
+target_link_libraries(kdtrav_embree_peer PUBLIC kdtrav)
+target_compile_options(kdtrav_embree_peer PRIVATE -Wall -Wextra -Werror)
+if(embree_FOUND)
+  message(STATUS "kdtrav bench: Embree ${embree_VERSION} found, --peer embree enabled")
+  target_link_libraries(kdtrav_embree_peer PRIVATE embree)
+  target_compile_definitions(kdtrav_embree_peer PRIVATE KDTRAV_HAVE_EMBREE=1)
+else()
+  message(STATUS "kdtrav bench: Embree 3 not found, --peer embree disabled")
 endif()
 
 # The target is kdtrav_tool because `kdtrav` is the library's target name; the binary
@@ -31,14 +42,10 @@ target_link_libraries(kdtrav_tool PRIVATE kdtrav_support kdtrav_embree_peer Thre
 target_compile_options(kdtrav_tool PRIVATE -Wall -Wextra -Werror)
 # `build/kdtrav`, not `build/tools/kdtrav`.
 set_target_properties(kdtrav_tool PROPERTIES OUTPUT_NAME kdtrav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-include(${PROJECT_SOURCE_DIR}/verify/tool.cmake OPTIONAL)  # `kdtrav verify` links the exact oracle
 
-# tests/test_tool.cpp runs the binary. tests/ is added after tools/, so the hookup is
-# deferred to the end of the top-level directory, when the test target exists.
-function(kdtrav_hook_up_tool_test)
-  if(TARGET test_tool)
-    add_dependencies(test_tool kdtrav_tool)
-    target_compile_definitions(test_tool PRIVATE KDTRAV_TOOL_PATH="$<TARGET_FILE:kdtrav_tool>")
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL kdtrav_hook_up_tool_test)
+# `kdtrav verify` (cmd_verify.cpp) links the exact oracle when verify/ built it
+# (KDTRAV_VERIFY on, CGAL and Boost found); otherwise the command says how to get it.
+if(TARGET kdtrav_verify)
+  target_link_libraries(kdtrav_tool PRIVATE kdtrav_verify)
+  target_compile_definitions(kdtrav_tool PRIVATE KDTRAV_HAVE_VERIFY=1)
+endif()

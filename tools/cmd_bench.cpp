@@ -10,7 +10,7 @@
 #include "args.hpp"
 #include "camera.hpp"
 #include "commands.hpp"
-#include "embree_peer.hpp"
+#include "peer/embree_peer.hpp"
 #include "json_output.hpp"
 #include "mesh_input.hpp"
 #include "progress.hpp"

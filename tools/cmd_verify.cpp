@@ -313,7 +313,10 @@ int cmd_verify(const std::vector<std::string>& args) {
         throw UsageError("--variant: no variant named '" + request.variant + "' (see kdtrav variants)");
     return status;
 #else
-    std::cerr << "kdtrav verify: this kdtrav was built without the exact oracle (configure with KDTRAV_VERIFY=ON)\n";
+    std::cerr << "kdtrav verify: this kdtrav was built without the exact oracle (verify/, which needs CGAL and "
+                 "Boost). To build it:\n"
+                 "  scripts/install_deps.sh verify && cmake --preset release -DKDTRAV_VERIFY=ON && "
+                 "cmake --build --preset release --target kdtrav_tool\n";
     return kExitFailure;
 #endif
 }

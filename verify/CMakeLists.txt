@@ -1,12 +1,24 @@
 # Exact verification (docs/verification.md): the exact oracle, the property checks of
-# the robustness contract (DESIGN.md sections 4 and 5), RapidCheck properties, the
-# bounded exhaustive check, the teeth (deliberately broken variants) and regressions.
+# the robustness contract (docs/robustness.md), RapidCheck properties, the bounded
+# exhaustive check, the teeth (deliberately broken variants) and regressions.
+#
+# The two libraries (kdtrav_oracle, kdtrav_verify) are built whenever KDTRAV_VERIFY is on
+# and CGAL and Boost are found: `kdtrav verify` links them (tools/CMakeLists.txt) with or
+# without the tests. The tests are built with KDTRAV_TESTS, which makes CGAL and Boost
+# required and adds GoogleTest and RapidCheck.
+if(KDTRAV_TESTS)
+  set(_kdtrav_verify_find REQUIRED)
+else()
+  set(_kdtrav_verify_find QUIET)
+endif()
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
-find_package(CGAL 5.5 REQUIRED)
-find_package(Boost 1.74 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(rapidcheck REQUIRED)
-include(GoogleTest)
+find_package(CGAL 5.5 ${_kdtrav_verify_find})
+find_package(Boost 1.74 ${_kdtrav_verify_find})
+if(NOT CGAL_FOUND OR NOT Boost_FOUND)
+  message(STATUS "kdtrav verify: CGAL 5.5 or Boost 1.74 not found, the exact oracle is not built "
+                 "(scripts/install_deps.sh verify, then configure again)")
+  return()
+endif()
 
 # The oracle: CGAL stays private to its one translation unit.
 add_library(kdtrav_oracle STATIC oracle/oracle.cpp)
@@ -14,15 +26,22 @@ target_include_directories(kdtrav_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_oracle PUBLIC kdtrav Boost::headers gmp PRIVATE CGAL::CGAL)
 target_compile_options(kdtrav_oracle PRIVATE -Wall -Wextra)
 
-add_executable(test_oracle oracle/test_oracle.cpp)
-target_link_libraries(test_oracle PRIVATE kdtrav_oracle GTest::gtest_main)
-gtest_discover_tests(test_oracle DISCOVERY_TIMEOUT 60)
-
 # The property checks shared by the tests, the fuzzers and `kdtrav verify`.
 add_library(kdtrav_verify STATIC properties.cpp scenes.cpp)
 target_include_directories(kdtrav_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_support kdtrav)
 target_compile_options(kdtrav_verify PRIVATE -Wall -Wextra)
+
+if(NOT KDTRAV_TESTS)
+  return()
+endif()
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+add_executable(test_oracle oracle/test_oracle.cpp)
+target_link_libraries(test_oracle PRIVATE kdtrav_oracle GTest::gtest_main)
+gtest_discover_tests(test_oracle DISCOVERY_TIMEOUT 60)
 
 # RC_PARAMS for ctest: deterministic in CI; raise max_success for a nightly run.
 set(KDTRAV_RC_PARAMS "max_success=3000 seed=20261213" CACHE STRING "RC_PARAMS for the RapidCheck properties")
