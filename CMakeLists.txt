@@ -1,22 +1,32 @@
 cmake_minimum_required(VERSION 3.25)
-project(kdtrav VERSION 0.1.0 LANGUAGES CXX)
+include(lib/version.cmake)  # KDTRAV_VERSION, the one place the version is written
+project(kdtrav VERSION ${KDTRAV_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release)
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release)
+  endif()
 endif()
 
-option(KDTRAV_TESTS "Build the GoogleTest suite" ON)
-option(KDTRAV_TOOLS "Build the kdtrav command-line tool and the bench" ON)
-option(KDTRAV_VERIFY "Build the exact oracle (CGAL, Boost) for `kdtrav verify`, and with KDTRAV_TESTS its property tests (RapidCheck)" ON)
+# Everything but the library is for working on kdtrav itself: on when this is the
+# top-level project, off when a consumer adds it with add_subdirectory(), which then
+# builds the library and nothing else (no GoogleTest, CGAL or RapidCheck needed).
+option(KDTRAV_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(KDTRAV_TOOLS "Build the kdtrav command-line tool and the bench" ${PROJECT_IS_TOP_LEVEL})
+option(KDTRAV_VERIFY "Build the exact oracle (CGAL, Boost) for `kdtrav verify`, and with KDTRAV_TESTS its property tests (RapidCheck)" ${PROJECT_IS_TOP_LEVEL})
 option(KDTRAV_FUZZ "Build libFuzzer harnesses (clang only); replay drivers are always built with tests" OFF)
+option(KDTRAV_INSTALL "Install rules: headers, library, CMake package kdtrav::kdtrav, kdtrav.pc" ${PROJECT_IS_TOP_LEVEL})
 
 # The library: freestanding-minded, no exceptions, no RTTI, no FMA contraction, so
 # results are the same bits on every target (docs/firmware.md, docs/robustness.md).
 add_subdirectory(lib)
+if(KDTRAV_INSTALL)
+  include(cmake/install.cmake)
+endif()
 
 # Dependencies run one way, and each directory is added after what it uses, so every
 # target exists when it is linked: lib <- support <- verify <- tools <- bench, tests, fuzz.

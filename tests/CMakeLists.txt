@@ -39,3 +39,14 @@ if(TARGET test_tool AND TARGET kdtrav_tool)
   add_dependencies(test_tool kdtrav_tool)
   target_compile_definitions(test_tool PRIVATE KDTRAV_TOOL_PATH="$<TARGET_FILE:kdtrav_tool>")
 endif()
+
+# The package as a consumer sees it: install this build to a temporary prefix, then build
+# and run programs against it with find_package, add_subdirectory and pkg-config
+# (scripts/check_consumers.sh). Not with KDTRAV_FUZZ: a sanitizer-instrumented library is
+# not a package.
+if(KDTRAV_INSTALL AND NOT KDTRAV_FUZZ)
+  find_program(KDTRAV_BASH bash REQUIRED)
+  add_test(NAME package_consumers
+           COMMAND ${KDTRAV_BASH} ${PROJECT_SOURCE_DIR}/scripts/check_consumers.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_consumers PROPERTIES TIMEOUT 600)
+endif()
