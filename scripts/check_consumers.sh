@@ -12,14 +12,13 @@
 #      GoogleTest, CGAL, Boost, RapidCheck nor Embree is looked for, no test registered;
 #   4. pkg-config --cflags --libs kdtrav with PKG_CONFIG_PATH=TMP/...: the flags, and the
 #      consumer compiled and run with them.
-# Every consumer program must print the version in lib/version.cmake. The consumers use
-# the compiler, flags and build type of BUILD_DIR. Exits non-zero on any failure;
-# KDTRAV_KEEP=1 keeps TMP. KDTRAV_CONSUMER_SOURCE replaces the consumers' main.cpp.
+# Every consumer program must exit 0 and print the line below (with the version in
+# lib/version.cmake). The consumers use the compiler, flags and build type of BUILD_DIR.
+# Exits non-zero on any failure; KDTRAV_KEEP=1 keeps TMP.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 [ $# -eq 1 ] || { echo "usage: $0 BUILD_DIR" >&2; exit 2; }
 build=$(cd "$1" && pwd)
-source_file=${KDTRAV_CONSUMER_SOURCE:-$root/tests/consumers/main.cpp}
 
 cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt" | head -1; }
 [ -f "$build/CMakeCache.txt" ] || { echo "check_consumers: $build is not a configured build directory" >&2; exit 2; }
@@ -30,6 +29,9 @@ build_type=${build_type:-Release}
 version=$(sed -n 's/^set(KDTRAV_VERSION \([0-9.]*\))$/\1/p' "$root/lib/version.cmake")
 [ -n "$version" ] || { echo "check_consumers: no version in lib/version.cmake" >&2; exit 2; }
 major_minor=${version%.*}
+# The consumers' one source file, and what its output must contain.
+source_file=${KDTRAV_CONSUMER_SOURCE:-$root/tests/consumers/main.cpp}
+expect=${KDTRAV_CONSUMER_EXPECT:-"kdtrav $version: built a tree over 2 triangles"}
 if command -v ninja >/dev/null 2>&1; then generator=Ninja; else generator="Unix Makefiles"; fi
 consumer_args=(-G "$generator" -DCMAKE_BUILD_TYPE="$build_type" -DCMAKE_CXX_COMPILER="$cxx"
                -DCMAKE_CXX_FLAGS="$cxx_flags" -DKDTRAV_CONSUMER_SOURCE="$source_file"
@@ -49,8 +51,8 @@ run_logged() {  # run_logged LOG COMMAND...: quiet unless it fails
 run_consumer() {  # run_consumer WHAT EXECUTABLE: exit 0 and the expected line
   local out st=0
   out=$("$2" 2>&1) || st=$?
-  if [ $st -eq 0 ] && [[ "$out" == "kdtrav $version: built a tree over 2 triangles"* ]]; then pass "$1: $out"
-  else fail "$1: exit $st, printed '$out', expected 'kdtrav $version: built a tree over 2 triangles ...'"; fi
+  if [ $st -eq 0 ] && [[ "$out" == *"$expect"* ]]; then pass "$1: $(printf '%s' "$out" | grep -F -m1 "$expect")"
+  else fail "$1: exit $st, printed '$out', expected '$expect'"; fi
 }
 
 # ---- 1. install ---------------------------------------------------------------------------
