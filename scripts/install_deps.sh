@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages kdtrav needs. Usage: scripts/install_deps.sh run|verify|test
-#   run:    what building the library and the `kdtrav` tool needs (Embree for --peer)
+#   run:    what building the library and the `kdtrav` tool needs (Embree for --peer, zlib
+#           for its PNG images)
 #   verify: run, plus the exact oracle of `kdtrav verify` (CGAL, Boost, GMP, MPFR)
 #   test:   everything the test suite uses: GoogleTest, CGAL, Boost, RapidCheck, clang-14
 #           with libFuzzer, the arm-none-eabi toolchain and QEMU for the firmware check,
 #           pkg-config for the package check (scripts/check_consumers.sh)
 set -euo pipefail
 kind=${1:-test}
-run_pkgs=(cmake ninja-build g++ libembree-dev)
+run_pkgs=(cmake ninja-build g++ libembree-dev zlib1g-dev)
 verify_pkgs=("${run_pkgs[@]}" libcgal-dev libboost-dev libgmp-dev libmpfr-dev)
 test_pkgs=("${verify_pkgs[@]}" libgtest-dev librapidcheck-dev pkg-config
            clang-14 libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
