@@ -71,8 +71,7 @@ Count count_steps(const support::BuiltScene& scene, std::span<const Ray> rays, s
     Count c;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         TraversalStats s;
-        TriangleIntersector intersector(scene.triangles, rays[i]);
-        const Hit h = V::template trace<Query::closest_hit>(prepared.data, rays[i], intersector, s);
+        const Hit h = kdtrav::trace<V, Query::closest_hit>(prepared.data, scene.triangles, rays[i], s);
         c.steps += s.steps();
         c.restarts += s.restarts;
         if (fill)

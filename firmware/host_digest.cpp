@@ -1,4 +1,4 @@
-// The host half of the determinism check (DESIGN.md section 4 and 6): runs the scene,
+// The host half of the determinism check (docs/contract.md, determinism; docs/firmware.md): runs the scene,
 // build and rays of target_cases.hpp on the build machine, prints the digests, and with
 // `--header FILE` writes them as the golden_digest.hpp the target image is compiled
 // with. The target then recomputes everything on the Cortex-M and requires equal bits.

@@ -1,7 +1,7 @@
 // The deterministic scene, rays and digests of the on-target test, shared by the
 // target image (target_test.cpp) and the host program that computes the golden digests
 // (host_digest.cpp). Both run exactly this code, so equal digests mean the library gave
-// the same bits on x86-64 and on the Cortex-M (DESIGN.md section 4, "Determinism").
+// the same bits on x86-64 and on the Cortex-M (docs/contract.md, determinism).
 //
 // Everything here is computed with + - * / and sqrt, which IEEE 754 rounds correctly on
 // both machines; no libm function whose last bit differs between glibc and newlib (sin,
@@ -365,12 +365,12 @@ inline std::size_t make_rays(const TreeView& tree, std::span<Ray> out) {
 
 // ---------------------------------------------------------------------------------------
 // The reference answer: every triangle, the same float test and tie-break as the
-// library (DESIGN.md section 4, D), written here independently of the registry.
+// library (D, docs/contract.md), written here independently of the registry.
 inline Hit reference_hit(std::span<const Triangle> tris, const Ray& ray) {
-    Hit best = kdtrav::initial_hit(ray);
+    Hit best = kdtrav::detail::initial_hit(ray);
     if (!kdtrav::is_well_formed(ray)) return best;
-    const kdtrav::TriangleIntersector isect(tris, ray);
-    for (std::uint32_t prim = 0; prim < tris.size(); ++prim) isect(prim, ray.tmin, best);
+    const auto test = kdtrav::TriangleIntersector(tris).for_ray(ray);
+    for (std::uint32_t prim = 0; prim < tris.size(); ++prim) test(prim, ray.tmin, best);
     return best;
 }
 
@@ -385,9 +385,8 @@ constexpr bool same_bits(const Hit& a, const Hit& b) {
 // own in the image, which docs/firmware.md's size and stack tables report.
 template <class V, kdtrav::Query Q>
 [[gnu::noinline]] Hit trace_one(const typename V::Data& data, std::span<const Triangle> tris, const Ray& ray) {
-    kdtrav::TriangleIntersector isect(tris, ray);
     kdtrav::NullObserver observer;
-    return V::template trace<Q>(data, ray, isect, observer);
+    return kdtrav::trace<V, Q>(data, tris, ray, observer);
 }
 
 struct VariantRun {

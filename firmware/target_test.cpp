@@ -1,4 +1,4 @@
-// The on-target test (DESIGN.md section 6): builds a kd-tree on the Cortex-M in a static
+// The on-target test (docs/firmware.md): builds a kd-tree on the Cortex-M in a static
 // arena, traces the rays of target_cases.hpp with every registered variant, and requires
 // every answer to equal (a) the brute-force reference computed here on the target and
 // (b) the golden digests the host computed from the same code (golden_digest.hpp,

@@ -1,4 +1,4 @@
-// Zero heap allocations (DESIGN.md section 1): building runs in caller memory, and
+// Zero heap allocations (docs/contract.md section 1): building runs in caller memory, and
 // traversal allocates nothing. Counted with tests/support/alloc_counter, which sees
 // operator new and (outside sanitizer builds) malloc and friends of this thread.
 #include <gtest/gtest.h>
@@ -195,12 +195,10 @@ TYPED_TEST(ZeroAllocationTraversal, PrepareAndTrace) {
         TraversalStats total;
         if (prepared == Status::ok) {
             for (const Ray& ray : all) {
-                TriangleIntersector closest_isect(t.triangles, ray);
                 TraversalStats stats;
-                found += V::template trace<Query::closest_hit>(data, ray, closest_isect, stats).found();
-                TriangleIntersector any_isect(t.triangles, ray);
+                found += kdtrav::trace<V, Query::closest_hit>(data, t.triangles, ray, stats).found();
                 NullObserver none;
-                found += V::template trace<Query::any_hit>(data, ray, any_isect, none).found();
+                found += kdtrav::trace<V, Query::any_hit>(data, t.triangles, ray, none).found();
                 total.add(stats);
             }
         }

@@ -1,4 +1,4 @@
-// Builder invariants (DESIGN.md sections 1 and 4): valid trees, reference completeness
+// Builder invariants (docs/contract.md): valid trees, reference completeness
 // under the closed-cell rule decided exactly, exact arena accounting, input validation
 // with the primitive's index and reason, determinism, and graceful budget limits.
 #include <gtest/gtest.h>
@@ -56,7 +56,7 @@ bool exact_touches(const Triangle& t, const Box& box) {
 }
 #endif
 
-// Checks RC (DESIGN.md section 4): every leaf references every triangle that touches
+// Checks RC (docs/contract.md): every leaf references every triangle that touches
 // its closed cell, decided exactly; and, what the builder's clipping guarantees for the
 // extra references it may keep, every referenced triangle's bounding box touches the
 // closed cell.

@@ -1,4 +1,4 @@
-// The 8-byte node (DESIGN.md section 2): every field survives packing bit for bit, at
+// The 8-byte node (docs/format.md): every field survives packing bit for bit, at
 // the limits of its bit width.
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 #include "kdtrav/node.hpp"
 
 namespace kdtrav {
+
 namespace {
 
 static_assert(sizeof(Node) == 8);

@@ -167,8 +167,8 @@ TEST_F(ToolTest, HelpExitsZero) {
     }
 }
 
-// Every variant answers random rays with the bits brute force gives (property D,
-// docs/verification.md), so the hit files are byte-identical.
+// Every variant answers random rays with the bits brute force gives (docs/contract.md,
+// D), so the hit files are byte-identical.
 TEST_F(ToolTest, TraceMatchesBruteForceOnRandomRays) {
     const std::string mesh = quoted(write_mesh());
     const ToolRun rays = run("rays " + mesh + " --kind random --count 4000 --seed 7 -o rays.bin");

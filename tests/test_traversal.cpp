@@ -1,4 +1,4 @@
-// Every registered variant against brute force (DESIGN.md section 4, property D, and
+// Every registered variant against brute force (docs/contract.md, property D, and
 // T: step and stack bounds). The suites are typed tests over kdtrav::Variants, so a
 // variant added to the registry is tested here without touching this file.
 //
@@ -20,14 +20,16 @@
 #include <utility>
 #include <vector>
 
-#include "kdtrav/fixed_stack.hpp"
-#include "kdtrav/stack_preparation.hpp"
+#include "kdtrav/detail/stacks.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/scenes.hpp"
 #include "support/variant_types.hpp"
 
 namespace kdtrav {
+
+using namespace kdtrav::detail;
 namespace {
 
 using support::PreparedVariant;
@@ -50,9 +52,8 @@ std::string describe(const Hit& h) {
 
 Hit brute_force(std::span<const Triangle> tris, const Ray& ray) {
     const BruteForce::Data data{static_cast<std::uint32_t>(tris.size())};
-    TriangleIntersector intersector(tris, ray);
     NullObserver observer;
-    return BruteForce::trace<Query::closest_hit>(data, ray, intersector, observer);
+    return kdtrav::trace<BruteForce, Query::closest_hit>(data, tris, ray, observer);
 }
 
 // A tree to test on, with its rays and the brute-force answers. The owner keeps the
@@ -244,15 +245,13 @@ Disagreements find_disagreements(const Case& c, std::size_t max_messages = 8) {
         const Hit& expected = c.expected[i];
         d.hits += expected.found();
 
-        TriangleIntersector closest_isect(c.triangles, ray);
         TraversalStats closest_stats;
-        const Hit closest = V::template trace<Query::closest_hit>(prepared.data, ray, closest_isect, closest_stats);
+        const Hit closest = kdtrav::trace<V, Query::closest_hit>(prepared.data, c.triangles, ray, closest_stats);
         if (!same_hit(closest, expected))
             report(d.mismatches, i, "closest hit " + describe(closest) + ", brute force " + describe(expected));
 
-        TriangleIntersector any_isect(c.triangles, ray);
         TraversalStats any_stats;
-        const Hit any = V::template trace<Query::any_hit>(prepared.data, ray, any_isect, any_stats);
+        const Hit any = kdtrav::trace<V, Query::any_hit>(prepared.data, c.triangles, ray, any_stats);
         if (any.found() != expected.found()) {
             report(d.mismatches, i, "any hit " + describe(any) + ", brute force closest " + describe(expected));
         } else if (any.found()) {
@@ -314,10 +313,9 @@ TYPED_TEST(Traversal, MalformedRaysMiss) {
         for (const Ray& ray : test::malformed_rays()) {
             ASSERT_FALSE(is_well_formed(ray)) << test::describe(ray);
             for (int query = 0; query < 2; ++query) {
-                TriangleIntersector isect(c->triangles, ray);
                 TraversalStats stats;
-                const Hit h = query == 0 ? V::template trace<Query::closest_hit>(prepared.data, ray, isect, stats)
-                                         : V::template trace<Query::any_hit>(prepared.data, ray, isect, stats);
+                const Hit h = query == 0 ? kdtrav::trace<V, Query::closest_hit>(prepared.data, c->triangles, ray, stats)
+                                         : kdtrav::trace<V, Query::any_hit>(prepared.data, c->triangles, ray, stats);
                 EXPECT_EQ(h.prim, kNoHit) << V::name << " query " << query << ": " << test::describe(ray);
                 EXPECT_EQ(bits(h.t), bits(ray.tmax)) << V::name << ": a miss reports tmax";
                 EXPECT_LE(stats.steps(), V::max_steps(prepared.data));
@@ -337,9 +335,8 @@ TYPED_TEST(Traversal, EmptySceneAlwaysMisses) {
     rays.push_back({{0, 0, 0}, {1, 0, 0}, 0.0f, kInf});  // through the point the empty tree's box is
     rays.push_back({{0, 0, 0}, {-0.0f, 0.0f, 1.0f}, 0.0f, 0.0f});
     for (const Ray& ray : rays) {
-        TriangleIntersector isect(t.triangles, ray);
         NullObserver observer;
-        const Hit h = V::template trace<Query::closest_hit>(prepared.data, ray, isect, observer);
+        const Hit h = kdtrav::trace<V, Query::closest_hit>(prepared.data, t.triangles, ray, observer);
         EXPECT_FALSE(h.found()) << V::name << ": " << test::describe(ray);
         EXPECT_EQ(bits(h.t), bits(ray.tmax));
     }
@@ -372,7 +369,7 @@ TYPED_TEST(Traversal, DegenerateIntervalsAgreeWithBruteForce) {
 }
 
 // ---------------------------------------------------------------------------------
-// W (DESIGN.md section 4): a ray from inside a closed mesh never misses it.
+// W (docs/contract.md): a ray from inside a closed mesh never misses it.
 
 Case sphere_case(const std::string& name, int n, float radius, Vec3 center, std::uint32_t seed) {
     std::vector<Triangle> mesh = test::closed_sphere(n, radius, center);
@@ -442,7 +439,7 @@ TYPED_TEST(Traversal, WatertightClosedMeshes) {
 // three) in float. Beyond about 2^42.7 scaled_t overflowed to +inf (the ray missed);
 // beyond about 2^64 the edge functions overflowed too; below about 2^-50 t underflowed
 // to 0, and below about 2^-63 the edge functions did, so every ray missed. It now
-// evaluates them in double after the float shear. The contract (DESIGN.md section 4)
+// evaluates them in double after the float shear. The contract (docs/contract.md)
 // covers triangles 1e-30 and 1e30 in size; the builder accepts coordinates up to 2^100.
 TYPED_TEST(Traversal, Regression_WatertightAtExtremeScales) {
     expect_watertight<TypeParam>(1e30f, {0, 0, 0});
@@ -467,10 +464,9 @@ TYPED_TEST(Traversal, HitBeyondFloatMaxIsAMiss) {
         const Ray ray{{0x1p-3f, 0x1p-4f, 0}, {0, 0, dz}, 0.0f, kInf};
         const bool reportable = dz == 0x1p-27f;
         for (int query = 0; query < 2; ++query) {
-            TriangleIntersector isect(t.triangles, ray);
             NullObserver observer;
-            const Hit h = query == 0 ? V::template trace<Query::closest_hit>(prepared.data, ray, isect, observer)
-                                     : V::template trace<Query::any_hit>(prepared.data, ray, isect, observer);
+            const Hit h = query == 0 ? kdtrav::trace<V, Query::closest_hit>(prepared.data, t.triangles, ray, observer)
+                                     : kdtrav::trace<V, Query::any_hit>(prepared.data, t.triangles, ray, observer);
             EXPECT_EQ(h.found(), reportable) << V::name << " query " << query << ": " << test::describe(ray);
             EXPECT_EQ(bits(h.t), bits(reportable ? 0x1p127f : kInf)) << V::name << " query " << query;
         }
@@ -633,7 +629,7 @@ TEST(TraversalGenerators, ProduceTheAdvertisedCoincidences) {
 }
 
 // ---------------------------------------------------------------------------------
-// Teeth (DESIGN.md section 5): deliberately broken variants must be caught by the
+// Teeth (docs/verification.md): deliberately broken variants must be caught by the
 // suites above. Each is recursive-direction with one classic mistake.
 
 struct CorrectCrossing {
@@ -709,49 +705,44 @@ struct Correct : CorrectCrossing {
 template <class Policy>
 struct BrokenRecursive : StackPreparation<kMaxTreeDepth> {
     static constexpr const char* name = Policy::name;
-    struct Entry {
-        std::uint32_t node;
-        float t0, t1;
-    };
+    using Entry = NodeInterval;
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
-        const RayPrecomputed pre(ray);
-        const TInterval interval = root_interval(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return run_query<Q, BrokenRecursive>(d.tree, ray, intersector, observer);
+    }
+
+    template <class Context>
+    static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
+        const TreeView& tree = q.tree;
         FixedStack<Entry, kMaxTreeDepth> stack;
         std::uint32_t index = 0;
         float t0 = interval.lo, t1 = interval.hi;
         while (true) {
             Node node = tree.nodes[index];
             while (!node.is_leaf()) {
-                observer.inner_node(index);
+                q.observer.inner_node(index);
                 const SplitCrossing c = Policy::cross(pre, node, index, t0, t1);
                 if (!c.visit_near && !c.visit_far) break;
                 if (!c.visit_near) {
                     index = c.far_child;
                     t0 = c.far_t0;
                 } else {
-                    if (c.visit_far) {
-                        stack.push({c.far_child, c.far_t0, t1});
-                        observer.stack_depth(stack.size());
-                    }
+                    if (c.visit_far) stack.push({c.far_child, c.far_t0, t1}, q.observer);
                     index = c.near_child;
                     t1 = c.near_t1;
                 }
                 node = tree.nodes[index];
             }
             if (node.is_leaf()) {
-                intersect_leaf<Q>(tree, index, node, t0, t1, ray.tmin, intersector, best, observer);
-                if (done_after_leaf<Q>(best) || Policy::stop_after_leaf(best, t1)) return best;
+                q.visit_leaf(index, node, t0, t1);
+                if (q.done() || Policy::stop_after_leaf(q.best, t1)) return;
             }
             Entry next;
             do {
-                if (stack.empty()) return best;
+                if (stack.empty()) return;
                 next = stack.pop();
-            } while (next.t0 > best.t);
+            } while (next.t0 > q.best.t);
             index = next.node;
             t0 = next.t0;
             t1 = next.t1;

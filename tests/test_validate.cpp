@@ -11,6 +11,8 @@
 #include "support/scenes.hpp"
 
 namespace kdtrav {
+
+using namespace kdtrav::detail;
 namespace {
 
 using test::HandNode;
@@ -131,7 +133,7 @@ TEST(Validate, RejectsNonFiniteSplits) {
         }
     }
     // Splits up to 2^100 in magnitude are accepted, even outside the scene box; beyond it
-    // split distances have no proven error bound (float_bounds.hpp), so the tree is refused.
+    // split distances have no proven error bound (detail/float_bounds.hpp), so the tree is refused.
     for (float fine : {kMaxCoordinate, -kMaxCoordinate, -0.0f, std::numeric_limits<float>::denorm_min()}) {
         Fixture f;
         f.nodes[1] = Node::inner(1, fine, 3);

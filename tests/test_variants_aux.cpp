@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "kdtrav/ray_param.hpp"
+#include "kdtrav/detail/ray_param.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "kdtrav/variants/backtrack.hpp"
 #include "kdtrav/variants/rope_trees.hpp"
@@ -31,6 +31,8 @@
 #include "support/variant_types.hpp"
 
 namespace kdtrav {
+
+using namespace kdtrav::detail;
 namespace {
 
 using support::PreparedVariant;
@@ -54,10 +56,9 @@ struct Recorder : TraversalStats {
 
 Hit brute_force(std::span<const Triangle> tris, const Ray& ray, Query q) {
     const BruteForce::Data data{static_cast<std::uint32_t>(tris.size())};
-    TriangleIntersector intersector(tris, ray);
     NullObserver observer;
-    return q == Query::closest_hit ? BruteForce::trace<Query::closest_hit>(data, ray, intersector, observer)
-                                   : BruteForce::trace<Query::any_hit>(data, ray, intersector, observer);
+    return q == Query::closest_hit ? kdtrav::trace<BruteForce, Query::closest_hit>(data, tris, ray, observer)
+                                   : kdtrav::trace<BruteForce, Query::any_hit>(data, tris, ray, observer);
 }
 
 // Closed cells with the traversal's own definition (a child is its parent's cell
@@ -194,9 +195,8 @@ template <class V>
     const Hit expect = brute_force(tris, ray, Query::closest_hit);
     const Hit expect_any = brute_force(tris, ray, Query::any_hit);
     Recorder closest_rec, any_rec;
-    TriangleIntersector i1(tris, ray), i2(tris, ray);
-    const Hit got = V::template trace<Query::closest_hit>(data, ray, i1, closest_rec);
-    const Hit any = V::template trace<Query::any_hit>(data, ray, i2, any_rec);
+    const Hit got = kdtrav::trace<V>(data, tris, ray, closest_rec);
+    const Hit any = kdtrav::trace<V, Query::any_hit>(data, tris, ray, any_rec);
     if (total) total->add(closest_rec);
     auto fail = [&](const std::string& what) {
         return ::testing::AssertionFailure() << V::name << ": " << what << " for " << test::describe(ray);
@@ -523,9 +523,8 @@ TYPED_TEST(AuxVariant, MalformedRaysMiss) {
     PreparedVariant<TypeParam> p(t.view);
     ASSERT_EQ(p.status, Status::ok);
     for (const Ray& r : test::malformed_rays()) {
-        TriangleIntersector isect(t.triangles, r);
         TraversalStats stats;
-        const Hit h = TypeParam::template trace<Query::closest_hit>(p.data, r, isect, stats);
+        const Hit h = kdtrav::trace<TypeParam, Query::closest_hit>(p.data, t.triangles, r, stats);
         EXPECT_FALSE(h.found()) << test::describe(r);
         EXPECT_EQ(stats.steps(), 0u) << test::describe(r);
     }
@@ -573,11 +572,11 @@ TYPED_TEST(AuxVariant, IntervalEdgeCases) {
 // the smallest computed distance, the next leaf by locating the computed exit point,
 // ties to the right) fails them on the grid.
 Hit naive_rope_trace(const Ropes::Data& d, std::span<const Triangle> tris, const Ray& ray, Recorder& rec) {
-    Hit best = initial_hit(ray);
+    auto q = make_query<Query::closest_hit>(d.tree, ray, TriangleIntersector(tris), rec);
+    Hit& best = q.best;
     const RayPrecomputed pre(ray);
     const TInterval iv = root_interval(d.tree, pre, ray);
     if (!(iv.lo <= iv.hi)) return best;
-    TriangleIntersector isect(tris, ray);
     float t = iv.lo;
     std::uint32_t node = 0;
     for (int guard = 0; guard < 100000; ++guard) {
@@ -597,7 +596,7 @@ Hit naive_rope_trace(const Ropes::Data& d, std::span<const Triangle> tris, const
                 axis = a;
             }
         }
-        intersect_leaf<Query::closest_hit>(d.tree, node, d.tree.nodes[node], t, exit, ray.tmin, isect, best, rec);
+        q.visit_leaf(node, d.tree.nodes[node], t, exit);
         if (exit >= best.t) return best;
         node = links.link[face_slot(axis, ray.dir[axis] > 0)];
         if (node == kNoLink) return best;
@@ -673,9 +672,8 @@ TYPED_TEST(AuxVariant, EmptyAndInvalidTrees) {
     EXPECT_EQ(V::prepare(empty, {}, data), Status::ok);
     const Ray r{{0, 0, 0}, {1, 1, 1}};
     std::vector<Triangle> none;
-    TriangleIntersector isect(none, r);
     NullObserver obs;
-    EXPECT_FALSE((V::template trace<Query::closest_hit>(data, r, isect, obs).found()));
+    EXPECT_FALSE((kdtrav::trace<V, Query::closest_hit>(data, none, r, obs).found()));
 
     test::HandTree bad = grid_tree(1, 5);
     bad.view.depth += 1;  // fails validate_tree
@@ -703,34 +701,34 @@ TEST(AuxMemory, BytesPerNodeAndLeaf) {
 // ---------------------------------------------------------------------------------
 // The order of ray parameters: proven, or unknown.
 
-TEST(RayParamOrder, SamePlaneAndSameAxis) {
+TEST(RayParamCompare, SamePlaneAndSameAxis) {
     const WalkRay ray(Ray{{0, 0, 0}, {3, -5, 7}});
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), ray.crossing(0, 3)), Order::equal);
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), ray.crossing(0, std::nextafter(3.0f, 9.0f))), Order::less);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(0, 3)), Comparison::equal);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(0, std::nextafter(3.0f, 9.0f))), Comparison::less);
     // dir[1] < 0: the plane further down is crossed later.
-    EXPECT_EQ(ray.order(ray.crossing(1, -5), ray.crossing(1, std::nextafter(-5.0f, -9.0f))), Order::less);
-    EXPECT_EQ(ray.order(RayParam::plain(1.0f), RayParam::plain(1.0f)), Order::equal);
-    EXPECT_EQ(ray.order(RayParam::plain(kInf), RayParam::plain(1.0f)), Order::greater);
+    EXPECT_EQ(ray.compare(ray.crossing(1, -5), ray.crossing(1, std::nextafter(-5.0f, -9.0f))), Comparison::less);
+    EXPECT_EQ(ray.compare(RayParam::plain(1.0f), RayParam::plain(1.0f)), Comparison::equal);
+    EXPECT_EQ(ray.compare(RayParam::plain(kInf), RayParam::plain(1.0f)), Comparison::greater);
 }
 
 // Crossings of different axes equal in exact arithmetic (t = 1 for all three): no
 // rounded value can order them, so order() must say unknown, never less or greater.
-TEST(RayParamOrder, CoincidencesAreUnknown) {
+TEST(RayParamCompare, CoincidencesAreUnknown) {
     const WalkRay ray(Ray{{0, 0, 0}, {3, 5, 7}});
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), ray.crossing(1, 5)), Order::unknown);
-    EXPECT_EQ(ray.order(ray.crossing(1, 5), ray.crossing(2, 7)), Order::unknown);
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), RayParam::plain(1.0f)), Order::unknown);
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), ray.crossing(1, 6)), Order::less);
-    EXPECT_EQ(ray.order(ray.crossing(0, 3), RayParam::plain(kInf)), Order::less);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(1, 5)), Comparison::unknown);
+    EXPECT_EQ(ray.compare(ray.crossing(1, 5), ray.crossing(2, 7)), Comparison::unknown);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(1.0f)), Comparison::unknown);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(1, 6)), Comparison::less);
+    EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(kInf)), Comparison::less);
     // An untrusted direction component (no enclosure): nothing is ordered across axes.
     const WalkRay tiny(Ray{{0, 0, 0}, {0x1p-120f, 1, 0}});
-    EXPECT_EQ(tiny.order(tiny.crossing(0, 0x1p-100f), tiny.crossing(1, 0x1p30f)), Order::unknown);
-    EXPECT_EQ(tiny.order(tiny.crossing(0, 0x1p-100f), tiny.crossing(0, 0x1p-99f)), Order::less);
+    EXPECT_EQ(tiny.compare(tiny.crossing(0, 0x1p-100f), tiny.crossing(1, 0x1p30f)), Comparison::unknown);
+    EXPECT_EQ(tiny.compare(tiny.crossing(0, 0x1p-100f), tiny.crossing(0, 0x1p-99f)), Comparison::less);
 }
 
 // Whatever order() proves holds in exact arithmetic: against integers on dyadic values
 // k / 256 (|k| < 2^12), with ties and near-ties common.
-TEST(RayParamOrder, NeverWrongAgainstIntegerArithmetic) {
+TEST(RayParamCompare, NeverWrongAgainstIntegerArithmetic) {
     test::Rng rng(77);
     auto value = [&](bool nonzero) {
         int k = 0;
@@ -757,10 +755,10 @@ TEST(RayParamOrder, NeverWrongAgainstIntegerArithmetic) {
         const long long n = static_cast<long long>(pa - o[a]) * d[b] - static_cast<long long>(pb - o[b]) * d[a];
         int expect = n > 0 ? 1 : (n < 0 ? -1 : 0);
         if ((d[a] < 0) != (d[b] < 0)) expect = -expect;
-        const Order got = ray.order(A, B);
-        if (got != Order::unknown) {
+        const Comparison got = ray.compare(A, B);
+        if (got != Comparison::unknown) {
             ++decided;
-            const int g = got == Order::less ? -1 : (got == Order::greater ? 1 : 0);
+            const int g = got == Comparison::less ? -1 : (got == Comparison::greater ? 1 : 0);
             ASSERT_EQ(g, expect) << i;
         }
         const int t = value(false);
@@ -768,9 +766,9 @@ TEST(RayParamOrder, NeverWrongAgainstIntegerArithmetic) {
         const long long m = 256LL * (pa - o[a]) - static_cast<long long>(t) * d[a];
         int expect_t = m > 0 ? 1 : (m < 0 ? -1 : 0);
         if (d[a] < 0) expect_t = -expect_t;
-        const Order got_t = ray.order(A, RayParam::plain(static_cast<float>(t) / 256.0f));
-        if (got_t != Order::unknown) {
-            ASSERT_EQ(got_t == Order::less ? -1 : 1, expect_t)
+        const Comparison got_t = ray.compare(A, RayParam::plain(static_cast<float>(t) / 256.0f));
+        if (got_t != Comparison::unknown) {
+            ASSERT_EQ(got_t == Comparison::less ? -1 : 1, expect_t)
                 << i << " o=" << o[a] << " d=" << d[a] << " p=" << pa << " t=" << t << " bounds " << test::hex(A.bounds.lo)
                 << " " << test::hex(A.bounds.hi);
         }
@@ -805,9 +803,8 @@ TEST(AuxMeasure, PerRayWorkAgainstRecursiveDirection) {
             TraversalStats total;
             std::size_t handed = 0;
             for (const Ray& r : set.rays) {
-                TriangleIntersector isect(t.triangles, r);
                 TraversalStats s;
-                V::template trace<Query::closest_hit>(p.data, r, isect, s);
+                kdtrav::trace<V, Query::closest_hit>(p.data, t.triangles, r, s);
                 handed += s.restarts > 0;
                 total.add(s);
             }

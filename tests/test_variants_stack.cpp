@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "kdtrav/trace.hpp"
 #include "kdtrav/build.hpp"
 #include "kdtrav/leaf_intersector.hpp"
 #include "kdtrav/observer.hpp"
@@ -31,6 +32,8 @@
 #include "support/variant_types.hpp"
 
 namespace kdtrav {
+
+using namespace kdtrav::detail;
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -372,7 +375,9 @@ std::vector<Ray> malformed_rays() {
 // Running variants.
 
 struct NeverHit {
-    bool operator()(std::uint32_t, float, Hit&) const { return false; }
+    auto for_ray(const Ray&) const {
+        return [](std::uint32_t, float, Hit&) { return false; };
+    }
 };
 
 // Records every node a traversal enters, and each leaf's interval bits.
@@ -394,11 +399,6 @@ typename V::Data prepared(const TreeView& tree) {
     return data;
 }
 
-template <class V, Query Q, class Observer>
-Hit trace(const typename V::Data& data, std::span<const Triangle> tris, const Ray& ray, Observer& observer) {
-    TriangleIntersector isect(tris, ray);
-    return V::template trace<Q>(data, ray, isect, observer);
-}
 
 // Compares V with brute force on every ray; counts and reports disagreements. Also checks
 // the step bound and the stack bound on the way.
@@ -757,10 +757,10 @@ std::vector<Ray> visit_order_rays(const BuiltTree& t, std::uint32_t seed) {
     return rays;
 }
 
-template <class V, class Intersector>
-Recorder record(const typename V::Data& data, const Ray& ray, Intersector& isect, Hit* hit = nullptr) {
+template <class V, class Scene>
+Recorder record(const typename V::Data& data, const Ray& ray, const Scene& scene, Hit* hit = nullptr) {
     Recorder rec;
-    const Hit h = V::template trace<Query::closest_hit>(data, ray, isect, rec);
+    const Hit h = kdtrav::trace<V>(data, scene, ray, rec);
     if (hit) *hit = h;
     return rec;
 }
@@ -786,10 +786,9 @@ void expect_same_visits_as_recursive_direction() {
             NeverHit never;
             const Recorder a = record<RecursiveDirection>(ref, ray, never);
             const Recorder b = record<V>(data, ray, never);
-            TriangleIntersector ia(t.triangles, ray), ib(t.triangles, ray);
             Hit ha, hb;
-            const Recorder c = record<RecursiveDirection>(ref, ray, ia, &ha);
-            const Recorder e = record<V>(data, ray, ib, &hb);
+            const Recorder c = record<RecursiveDirection>(ref, ray, std::span<const Triangle>(t.triangles), &ha);
+            const Recorder e = record<V>(data, ray, std::span<const Triangle>(t.triangles), &hb);
             if (a.nodes != b.nodes || a.leaf_intervals != b.leaf_intervals || c.nodes != e.nodes ||
                 c.leaf_intervals != e.leaf_intervals || ha.prim != hb.prim)
                 if (++mismatches <= 3) ADD_FAILURE() << V::name << " visits differ: " << describe(ray);
@@ -803,7 +802,7 @@ TEST(StackVariants, BranchlessVisitsWhatRecursiveDirectionVisits) {
 }
 
 // The generic loop with direction order and three values is recursive-direction itself.
-struct GenericDirection : StackTraversal<DirectionOrder, ThreeValueEntries, kMaxTreeDepth> {
+struct GenericDirection : StackTraversal<DirectionClassifier, ThreeValueEntries, kMaxTreeDepth> {
     static constexpr const char* name = "generic stack loop, direction order";
 };
 TEST(StackVariants, GenericLoopIsRecursiveDirection) {

@@ -8,8 +8,8 @@
 //   - termination: steps <= V::max_steps(data), and the per-ray form of the bound,
 //     steps <= nodes + restarts * depth with restarts <= leaves visited;
 //   - the leaves visited, with their interval bits, equal recursive-direction's: the
-//     engine (descend.hpp) claims to emulate it exactly, which carries its coverage
-//     argument (DESIGN.md, SC) over to every variant here.
+//     engine (detail/ray_order_engine.hpp) claims to emulate it exactly, which carries its coverage
+//     argument (SC, docs/contract.md) over to every variant here.
 // Scenes: hand-built trees with flat cells (two splits at one position), a flat scene
 // box (one extent zero), splits on the flat axis (exit == entry everywhere), a deep
 // chain of flat cells, a lattice whose corners rays pass exactly (cells touched in one
@@ -36,6 +36,8 @@
 #include "kdtrav/variants/stack_spilling.hpp"
 
 namespace kdtrav {
+
+using namespace kdtrav::detail;
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -84,7 +86,7 @@ bool closed_overlap(const Box& a, const Box& b) {
 
 // Depth-first layout (left child right after its parent). A leaf references every
 // triangle whose bounding box meets its closed cell: a superset of the triangles that
-// touch it, so reference completeness (DESIGN.md, RC) holds.
+// touch it, so reference completeness (RC, docs/contract.md) holds.
 void emit(const Sketch& s, const Box& cell, TestScene& scene) {
     const std::uint32_t index = static_cast<std::uint32_t>(scene.nodes.size());
     scene.nodes.emplace_back();
@@ -190,8 +192,7 @@ typename V::Data prepared(const TreeView& tree) {
 
 template <class V, Query Q>
 Hit run(const TestScene& scene, const typename V::Data& data, const Ray& ray, LeafLog& log) {
-    TriangleIntersector intersector(scene.triangles, ray);
-    return V::template trace<Q>(data, ray, intersector, log);
+    return kdtrav::trace<V, Q>(data, scene.triangles, ray, log);
 }
 
 template <class... Vs>
@@ -540,7 +541,7 @@ void check_mechanisms(const TestScene& s, const std::vector<Ray>& rays, bool dee
     // Spilling never restarts and enters exactly the nodes the full stack enters.
     EXPECT_EQ(spill.stats.restarts, 0u);
     EXPECT_EQ(spill.stats.steps(), rec.stats.steps());
-    // Entries that start beyond the best hit are not even pushed (descend.hpp, record()).
+    // Entries that start beyond the best hit are not even pushed (detail/ray_order_engine.hpp, record()).
     EXPECT_LE(spill.stats.stack_high_water, rec.stats.stack_high_water);
     if (N == 1 && deep) {
         EXPECT_GT(ssr.stats.restarts, 0u) << "a one-entry stack must overflow on this scene";

@@ -173,8 +173,7 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             for (std::size_t i = 0; i < rays.size(); ++i) {
                 if (i % kProgressStride == 0) progress.within_pass(double(i) / rays.size());
                 TraversalStats s;
-                TriangleIntersector intersector(scene.triangles, rays[i]);
-                (void)V::template trace<Q>(prepared.data, rays[i], intersector, s);
+                (void)kdtrav::trace<V, Q>(prepared.data, scene.triangles, rays[i], s);
                 total.add(s);
                 stack_sum += s.stack_high_water;
                 p.steps_max = std::max(p.steps_max, s.steps());

@@ -41,8 +41,7 @@ template <class V, Query Q, class Observer>
 void trace_rays(const typename V::Data& data, std::span<const Triangle> triangles, std::span<const Ray> rays,
                 std::span<Hit> hits, Observer& observer) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        TriangleIntersector intersector(triangles, rays[i]);
-        hits[i] = V::template trace<Q>(data, rays[i], intersector, observer);
+        hits[i] = kdtrav::trace<V, Q>(data, triangles, rays[i], observer);
     }
 }
 

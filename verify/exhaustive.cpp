@@ -1,4 +1,4 @@
-// The bounded exhaustive check (DESIGN.md section 5): every ray of a small enumerated
+// The bounded exhaustive check (docs/verification.md): every ray of a small enumerated
 // domain against the fixed edge-case scenes (scenes.hpp), every variant, every query
 // property. Prints the domain size and the number of queries checked.
 //

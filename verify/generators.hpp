@@ -1,5 +1,5 @@
 // RapidCheck generators biased to the coincidences that break kd-tree traversals
-// (DESIGN.md section 5): coordinates on a small dyadic grid (so split planes pass through
+// (docs/verification.md): coordinates on a small dyadic grid (so split planes pass through
 // vertices and ray origins), direction components 0 and -0, axis-aligned and coplanar
 // triangles (flat cells), degenerate and duplicated triangles, rays aimed at vertices
 // and edges, tmin / tmax on cell boundaries, magnitudes from 2^-100 to 2^96.

@@ -10,6 +10,8 @@
 
 namespace kdtrav::verify {
 
+using namespace kdtrav::detail;
+
 using oracle::Interval;
 using oracle::Rational;
 
@@ -260,9 +262,8 @@ RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside
     // Brute force: the same float test and tie-break as every variant's intersector.
     brute_closest_ = initial_hit(ray);
     if (well_formed_) {
-        TriangleIntersector intersector(tree.triangles(), ray);
-        for (std::uint32_t prim = 0; prim < tree.triangles().size(); ++prim)
-            intersector(prim, ray.tmin, brute_closest_);
+        const auto test = TriangleIntersector(tree.triangles()).for_ray(ray);
+        for (std::uint32_t prim = 0; prim < tree.triangles().size(); ++prim) test(prim, ray.tmin, brute_closest_);
     }
 }
 
@@ -291,7 +292,7 @@ struct Judge {
     // The float test of one primitive against the whole ray interval.
     Hit float_test(std::uint32_t prim) const {
         Hit h = initial_hit(ray());
-        TriangleIntersector(tree.triangles(), ray())(prim, ray().tmin, h);
+        TriangleIntersector(tree.triangles()).for_ray(ray())(prim, ray().tmin, h);
         return h;
     }
 

@@ -1,4 +1,4 @@
-// The robustness contract (DESIGN.md section 4) as executable checks, for any variant
+// The robustness contract (docs/contract.md) as executable checks, for any variant
 // of the registry and any built tree. The RapidCheck properties, the exhaustive check,
 // the fuzzers and `kdtrav verify` all call these.
 //
@@ -135,9 +135,8 @@ QueryRecord run_query(const typename V::Data& data, std::span<const Triangle> tr
                       std::uint64_t max_tests, const Ray& ray) {
     QueryRecord record;
     RecordingObserver observer(record, guard_steps(max_steps), max_tests);
-    TriangleIntersector intersector(triangles, ray);
     try {
-        record.hit = V::template trace<Q>(data, ray, intersector, observer);
+        record.hit = kdtrav::trace<V, Q>(data, triangles, ray, observer);
     } catch (const StepGuardExceeded&) {
         record.aborted = true;
     }

@@ -1,10 +1,10 @@
 // Builds the augmented nodes of augmented_nodes.hpp (node boxes and parent links every
 // k levels) into caller memory.
-#include "kdtrav/augmented_nodes.hpp"
+#include "kdtrav/detail/augmented_nodes.hpp"
 
 #include "aux_cells.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 namespace {
 
 struct AugmentedLayout {
@@ -66,4 +66,4 @@ Status build_augmented_nodes(const TreeView& tree, std::uint32_t k, std::span<st
     return Status::ok;
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

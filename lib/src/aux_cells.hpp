@@ -7,8 +7,8 @@
 #include <span>
 
 #include "arena.hpp"
-#include "kdtrav/leaf_walk.hpp"
-#include "kdtrav/node_rank.hpp"
+#include "kdtrav/detail/leaf_walk.hpp"
+#include "kdtrav/detail/node_rank.hpp"
 
 namespace kdtrav::detail {
 

@@ -6,7 +6,7 @@
 
 namespace kdtrav::detail {
 
-BinnedSah::BinnedSah(std::span<const Triangle> triangles, const BuildConfig& config, const BuildLimits& limits)
+BinnedSah::BinnedSah(MeshSource triangles, const BuildConfig& config, const BuildLimits& limits)
     : tris_(triangles), config_(config), limits_(limits) {
     const std::uint32_t b = config.bins < 2 ? 2 : config.bins;
     bins_ = b > kMaxBins ? kMaxBins : b;
@@ -157,7 +157,7 @@ ChildLayout BinnedSah::divide(const PendingNode& node, const SplitCandidate& spl
         } else if (rec.bounds.lo[a] > split.pos) {
             *right++ = rec;
         } else {
-            const Triangle& tri = tris_[rec.triangle];
+            const Triangle tri = tris_[rec.triangle];
             // Clipped to the child's cell, then kept inside the record's bounds, which hold
             // (triangle ∩ parent cell) ⊇ (triangle ∩ child cell). Clipping to the cell
             // alone crosses fewer planes than clipping to its intersection with the

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "mesh_source.hpp"
 #include "build_driver.hpp"
 
 namespace kdtrav::detail {
@@ -19,7 +20,7 @@ struct BoxedTriangle {
 
 class BinnedSah {
 public:
-    BinnedSah(std::span<const Triangle> triangles, const BuildConfig& config, const BuildLimits& limits);
+    BinnedSah(MeshSource triangles, const BuildConfig& config, const BuildLimits& limits);
 
     void carve(Carver& c);
     void init_root();
@@ -32,7 +33,7 @@ private:
     std::uint32_t bins_for(std::uint32_t n) const;
     void bin_node(const PendingNode& node, SplitCandidate& best) const;
 
-    std::span<const Triangle> tris_;
+    MeshSource tris_;
     const BuildConfig& config_;
     BuildLimits limits_;
     std::uint32_t bins_;

@@ -27,7 +27,7 @@ bool carve_all(Carver& carver, detail::DriverArrays& arrays, Primitives& primiti
 }
 
 template <class Primitives>
-BuildResult build_with(std::span<const Triangle> triangles, std::span<std::byte> arena, const BuildConfig& config,
+BuildResult build_with(detail::MeshSource triangles, std::span<std::byte> arena, const BuildConfig& config,
                        const Box& bounds) {
     const BuildLimits limits = detail::build_limits(triangles.size(), config);
     Primitives primitives(triangles, config, limits);
@@ -45,7 +45,7 @@ BuildResult build_with(std::span<const Triangle> triangles, std::span<std::byte>
 template <class Primitives>
 std::uint64_t measure(std::size_t n, const BuildConfig& config) {
     const BuildLimits limits = detail::build_limits(n, config);
-    Primitives primitives({}, config, limits);
+    Primitives primitives(detail::MeshSource{}, config, limits);
     detail::DriverArrays arrays;
     Carver carver({});
     carve_all(carver, arrays, primitives, limits);
@@ -106,27 +106,44 @@ std::size_t required_bytes(std::size_t n, const BuildConfig& config) {
     return bytes <= static_cast<std::size_t>(-1) ? static_cast<std::size_t>(bytes) : static_cast<std::size_t>(-1);
 }
 
-BuildResult build(std::span<const Triangle> triangles, std::span<std::byte> arena, const BuildConfig& config) {
+namespace {
+
+BuildResult failed(Status status, std::size_t triangle = 0, InvalidTriangle reason = InvalidTriangle::none) {
     BuildResult result;
-    if (triangles.size() > kMaxTriangles) {
-        result.status = Status::too_many_triangles;
-        return result;
-    }
+    result.status = status;
+    result.bad_triangle = static_cast<std::uint32_t>(triangle);
+    result.reason = reason;
+    return result;
+}
+
+// Both mesh forms end here, once their indices (if any) are known to be in range.
+BuildResult build_from(detail::MeshSource triangles, std::span<std::byte> arena, const BuildConfig& config) {
     Box bounds;
     for (std::size_t i = 0; i < triangles.size(); ++i) {
-        const InvalidTriangle why = check_triangle(triangles[i]);
-        if (why != InvalidTriangle::none) {
-            result.status = Status::invalid_triangle;
-            result.bad_triangle = static_cast<std::uint32_t>(i);
-            result.reason = why;
-            return result;
-        }
-        bounds.extend(detail::triangle_bounds(triangles[i]));
+        const Triangle t = triangles[i];
+        const InvalidTriangle why = check_triangle(t);
+        if (why != InvalidTriangle::none) return failed(Status::invalid_triangle, i, why);
+        bounds.extend(detail::triangle_bounds(t));
     }
-    if (triangles.empty()) bounds = Box{Vec3{}, Vec3{}};  // one empty leaf at a point
+    if (triangles.size() == 0) bounds = Box{Vec3{}, Vec3{}};  // one empty leaf at a point
     if (config.method == SplitMethod::binned)
         return build_with<detail::BinnedSah>(triangles, arena, config, bounds);
     return build_with<detail::EventSweep>(triangles, arena, config, bounds);
+}
+
+}  // namespace
+
+BuildResult build(std::span<const Triangle> triangles, std::span<std::byte> arena, const BuildConfig& config) {
+    if (triangles.size() > kMaxTriangles) return failed(Status::too_many_triangles);
+    return build_from(triangles, arena, config);
+}
+
+BuildResult build(const IndexedMesh& mesh, std::span<std::byte> arena, const BuildConfig& config) {
+    if (mesh.size() > kMaxTriangles) return failed(Status::too_many_triangles);
+    for (std::size_t i = 0; i < mesh.size(); ++i)
+        for (const std::uint32_t v : mesh.triangles[i])
+            if (v >= mesh.vertices.size()) return failed(Status::invalid_triangle, i, InvalidTriangle::index_out_of_range);
+    return build_from(mesh, arena, config);
 }
 
 }  // namespace kdtrav

@@ -1,3 +1,4 @@
+#include "kdtrav/detail/float_bounds.hpp"
 #include "clip.hpp"
 
 namespace kdtrav::detail {

@@ -6,7 +6,8 @@
 #include <limits>
 
 #include "clip.hpp"
-#include "kdtrav/inline.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
+#include "kdtrav/detail/inline.hpp"
 
 namespace kdtrav::detail {
 namespace {
@@ -339,7 +340,7 @@ EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCa
     for (const Event* e = events; e < after; ++e) {
         const std::uint32_t t = e->triangle();
         if (e->is_end() || side_[t] != kBoth) continue;
-        prefetch(&tris_[t]);
+        prefetch(tris_.address(t));
         straddlers_[d.straddlers++].triangle = t;
     }
     for (std::uint32_t i = 0; i < d.straddlers; ++i) {

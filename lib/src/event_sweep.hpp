@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "mesh_source.hpp"
 #include "build_driver.hpp"
 
 namespace kdtrav::detail {
@@ -38,7 +39,7 @@ struct Straddler {
 
 class EventSweep {
 public:
-    EventSweep(std::span<const Triangle> triangles, const BuildConfig& config, const BuildLimits& limits)
+    EventSweep(MeshSource triangles, const BuildConfig& config, const BuildLimits& limits)
         : tris_(triangles), config_(config), limits_(limits) {}
 
     void carve(Carver& c);
@@ -64,7 +65,7 @@ private:
     void merge_children(const Event* parent, std::uint32_t count, Event* left, const Event* left_fresh,
                         const Event* left_end, Event* right, const Event* right_fresh, const Event* right_end) const;
 
-    std::span<const Triangle> tris_;
+    MeshSource tris_;
     const BuildConfig& config_;
     BuildLimits limits_;
     // A node's events on axis a are events_[a][base .. base + 2 * count): every triangle

@@ -1,10 +1,10 @@
 // Builds the neighbor-link trees of rope_trees.hpp into caller memory: the links of
 // ropes.cpp, with each indirect link replaced by the face tree below its target.
-#include "kdtrav/rope_trees.hpp"
+#include "kdtrav/detail/rope_trees.hpp"
 
 #include "aux_cells.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 namespace {
 
 struct RopeTreeLayout {
@@ -133,4 +133,4 @@ Status build_rope_trees(const TreeView& tree, std::span<std::byte> aux, RopeTree
     return Status::ok;
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

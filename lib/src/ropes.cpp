@@ -1,9 +1,9 @@
 // Builds the neighbor links of ropes.hpp into caller memory.
-#include "kdtrav/ropes.hpp"
+#include "kdtrav/detail/ropes.hpp"
 
 #include "aux_cells.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 namespace {
 
 struct RopeLayout {
@@ -54,4 +54,4 @@ Status build_ropes(const TreeView& tree, std::span<std::byte> aux, RopeData& out
     return Status::ok;
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

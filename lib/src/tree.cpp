@@ -3,7 +3,7 @@
 // can neither overflow memory nor loop: each step moves to a strictly larger index.
 #include "kdtrav/tree.hpp"
 
-#include "kdtrav/float_bounds.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 
 namespace kdtrav {
 namespace {
@@ -75,7 +75,7 @@ Status validate_tree(const TreeView& tree) {
                 if (tree.references[static_cast<std::size_t>(i)] >= tree.primitive_count) return false;
             return true;
         }
-        // Split distances are only bounded for |split| <= 2^100 (float_bounds.hpp).
+        // Split distances are only bounded for |split| <= 2^100 (detail/float_bounds.hpp).
         return is_finite(n.split()) && abs(n.split()) <= kMaxCoordinate;
     });
     if (!ok || depth != tree.depth) return Status::invalid_tree;

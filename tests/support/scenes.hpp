@@ -4,7 +4,7 @@
 // std::mt19937 (whose output the standard fixes) turned into floats by explicit integer
 // arithmetic, never by std::uniform_real_distribution, whose algorithm the standard
 // leaves to the library. The generators lean on the coincidences that break kd-tree
-// traversals (DESIGN.md sections 4 and 5): coordinates on a dyadic grid so split planes
+// traversals (docs/contract.md, "Where these bite"): coordinates on a dyadic grid so split planes
 // pass through vertices, axis-aligned and coplanar triangles (flat cells), degenerate
 // and duplicated triangles, zero and -0 direction components, origins on split planes
 // and ray intervals ending exactly at cell boundaries.

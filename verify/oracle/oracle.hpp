@@ -2,7 +2,7 @@
 //
 // Every float is a dyadic rational, so a ray parameter, a point o + t·d, a box face or a
 // triangle vertex has an exact rational value, and every question the robustness
-// contract asks (DESIGN.md section 4) has an exact answer:
+// contract asks (docs/contract.md) has an exact answer:
 //   - which parameters t put o + t·d inside a closed (possibly flat) box: Boost
 //     rationals (GMP's mpq), because only differences, quotients and comparisons of
 //     parameters are involved and no point has to be built;

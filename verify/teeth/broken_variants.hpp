@@ -1,16 +1,18 @@
-// Deliberately broken variants, built only in tests (DESIGN.md section 5): the suite
+// Deliberately broken variants, built only in tests (docs/verification.md, teeth): the suite
 // must catch each of them, which proves it has teeth. Each has the registry interface
-// (registry.hpp) and each breaks exactly one of the rules the real variants follow.
+// (contracts.hpp, Variant) and each breaks exactly one of the rules the real variants follow.
 #pragma once
 #include <cstddef>
 #include <span>
 
-#include "kdtrav/fixed_stack.hpp"
-#include "kdtrav/stack_preparation.hpp"
-#include "kdtrav/stack_traversal.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/stacks.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
+#include "kdtrav/detail/stack_traversal.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav::verify::teeth {
+
+using namespace kdtrav::detail;
 
 // 1. Sequential point location (Kaplan) with an epsilon nudge: after each leaf, the
 // next leaf is located from the root at the point o + (t_exit + eps) d, computed in
@@ -31,20 +33,22 @@ struct NudgedSequential {
     static std::uint64_t max_steps(const Data& d) { return (d.tree.nodes.size() + 1) * (d.tree.depth + 1) * 64; }
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
-        const RayPrecomputed pre(ray);
-        const TInterval interval = root_interval(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return detail::run_query<Q, NudgedSequential>(d.tree, ray, intersector, observer);
+    }
+
+    template <class Context>
+    static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
+        const TreeView& tree = q.tree;
+        const Ray& ray = q.ray;
         float t = interval.lo;
-        while (t <= interval.hi && t <= best.t) {
+        while (t <= interval.hi && t <= q.best.t) {
             const Vec3 p = ray.org + ray.dir * t;
             std::uint32_t index = 0;
             Box cell = tree.bounds;
             Node node = tree.nodes[0];
             while (!node.is_leaf()) {
-                observer.inner_node(index);
+                q.observer.inner_node(index);
                 const int a = node.axis();
                 if (p[a] < node.split()) {
                     cell.hi[a] = node.split();
@@ -61,13 +65,12 @@ struct NudgedSequential {
                 const float e = pre.distance_to_plane(a, ray.dir[a] > 0.0f ? cell.hi[a] : cell.lo[a]);
                 if (e < exit) exit = e;
             }
-            intersect_leaf<Q>(tree, index, node, t, exit, ray.tmin, intersector, best, observer);
-            if (done_after_leaf<Q>(best)) return best;
+            q.visit_leaf(index, node, t, exit);
+            if (q.done()) return;
             const float next = (exit > t ? exit : t) + kEpsilon * (t > 1.0f ? t : 1.0f);
-            if (!(next > t)) break;
+            if (!(next > t)) return;
             t = next;
         }
-        return best;
     }
 };
 
@@ -110,15 +113,22 @@ constexpr SplitCrossing cross_split_origin_side(const RayPrecomputed& ray, const
     return c;
 }
 
+// A classification function as the Classifier of the library's stack traversal.
+template <SplitCrossing (*Cross)(const RayPrecomputed&, const Node&, std::uint32_t, float, float)>
+struct ClassifierOf {
+    explicit constexpr ClassifierOf(const Ray&) {}
+    constexpr SplitCrossing operator()(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0,
+                                       float t1) const {
+        return Cross(pre, node, index, t0, t1);
+    }
+};
+
 // 2. recursive-direction with split distances, and the scene-box clip, compared without
-// their error bound. The clip is part of the loop's prologue, so this one copies the loop
-// of stack_traversal.hpp rather than plugging a classification into it (as 3 does).
+// their error bound: the library's stack loop (detail/stack_traversal.hpp) with the
+// classification broken, started from a broken scene-box clip.
 struct UnwidenedDirection : StackPreparation<kMaxTreeDepth> {
     static constexpr const char* name = "broken-unwidened-direction";
-    struct Entry {
-        std::uint32_t node;
-        float t0, t1;
-    };
+    using Loop = StackTraversal<ClassifierOf<cross_split_unwidened>, ThreeValueEntries, kMaxTreeDepth>;
 
     // The slab test on the scene box with the computed plane distances taken as exact.
     static TInterval unwidened_clip(const TreeView& tree, const RayPrecomputed& pre, const Ray& ray) {
@@ -135,60 +145,18 @@ struct UnwidenedDirection : StackPreparation<kMaxTreeDepth> {
     }
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        auto q = detail::make_query<Q>(d.tree, ray, intersector, observer);
         const RayPrecomputed pre(ray);
-        const TInterval interval = unwidened_clip(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
-        FixedStack<Entry, kMaxTreeDepth> stack;
-        std::uint32_t index = 0;
-        float t0 = interval.lo, t1 = interval.hi;
-        while (true) {
-            Node node = tree.nodes[index];
-            while (!node.is_leaf()) {
-                observer.inner_node(index);
-                const SplitCrossing c = cross_split_unwidened(pre, node, index, t0, t1);
-                if (!c.visit_near) {
-                    index = c.far_child;
-                    t0 = c.far_t0;
-                } else {
-                    if (c.visit_far) {
-                        stack.push({c.far_child, c.far_t0, t1});
-                        observer.stack_depth(stack.size());
-                    }
-                    index = c.near_child;
-                    t1 = c.near_t1;
-                }
-                node = tree.nodes[index];
-            }
-            intersect_leaf<Q>(tree, index, node, t0, t1, ray.tmin, intersector, best, observer);
-            if (done_after_leaf<Q>(best)) return best;
-            Entry next;
-            do {
-                if (stack.empty()) return best;
-                next = stack.pop();
-            } while (next.t0 > best.t);
-            index = next.node;
-            t0 = next.t0;
-            t1 = next.t1;
-        }
-    }
-};
-
-// A classification function as the Order of the library's stack traversal.
-template <SplitCrossing (*Cross)(const RayPrecomputed&, const Node&, std::uint32_t, float, float)>
-struct OrderOf {
-    explicit constexpr OrderOf(const Ray&) {}
-    constexpr SplitCrossing operator()(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0,
-                                       float t1) const {
-        return Cross(pre, node, index, t0, t1);
+        const TInterval interval = unwidened_clip(d.tree, pre, ray);
+        if (interval.lo <= interval.hi) Loop::walk(q, pre, interval);
+        return q.best;
     }
 };
 
 // 3. recursive-origin without the embedded-origin case: the library's own stack loop
-// (stack_traversal.hpp) with only the classification broken.
-struct OriginNoEmbedded : StackTraversal<OrderOf<cross_split_origin_side>, ThreeValueEntries, kMaxTreeDepth> {
+// (detail/stack_traversal.hpp) with only the classification broken.
+struct OriginNoEmbedded : StackTraversal<ClassifierOf<cross_split_origin_side>, ThreeValueEntries, kMaxTreeDepth> {
     static constexpr const char* name = "broken-origin-no-embedded";
 };
 

@@ -1,5 +1,5 @@
 // Axis-aligned box. Kd-tree cells are *closed* boxes: a point on a face belongs to the
-// cell (DESIGN.md section 4). Zero-thickness ("flat") boxes are valid cells.
+// cell (docs/contract.md). Zero-thickness ("flat") boxes are valid cells.
 #pragma once
 #include <limits>
 

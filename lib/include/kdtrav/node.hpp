@@ -47,6 +47,6 @@ private:
     std::uint32_t word1_ = kLeafAxisCode;
 };
 
-static_assert(sizeof(Node) == 8, "the node format is 8 bytes (DESIGN.md section 2)");
+static_assert(sizeof(Node) == 8, "the node format is 8 bytes (docs/format.md)");
 
 }  // namespace kdtrav

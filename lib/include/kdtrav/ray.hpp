@@ -1,9 +1,13 @@
 // Rays and their per-ray precomputation.
 #pragma once
-#include "kdtrav/inline.hpp"
+#include "kdtrav/detail/inline.hpp"
 #include <limits>
 
-#include "kdtrav/float_bounds.hpp"
+#include <bit>
+#include <cstdint>
+
+#include "kdtrav/limits.hpp"
+#include "kdtrav/status.hpp"
 #include "kdtrav/vec3.hpp"
 
 namespace kdtrav {
@@ -18,7 +22,7 @@ struct Ray {
 
 // A ray is well-formed when its origin and direction are finite, the direction is not
 // the zero vector, and 0 <= tmin <= tmax (tmax may be +inf). Every variant answers a
-// miss for any other ray; trace_checked() reports Status::invalid_ray instead.
+// miss for any other ray; check_ray() tells a caller which rays those are.
 constexpr bool is_well_formed(const Ray& r) {
     for (int a = 0; a < 3; ++a)
         if (!is_finite(r.org[a]) || !is_finite(r.dir[a])) return false;
@@ -26,9 +30,13 @@ constexpr bool is_well_formed(const Ray& r) {
     return r.tmin >= 0.0f && r.tmin <= r.tmax;  // false for NaN tmin or tmax
 }
 
+// Status::invalid_ray for a ray that is not well-formed, so that a caller who reads rays
+// from outside (a file, a sensor) can report them instead of getting their misses.
+constexpr Status check_ray(const Ray& r) { return is_well_formed(r) ? Status::ok : Status::invalid_ray; }
+
 // What traversal needs per ray: the origin and the reciprocal direction.
 //
-// inv_dir[a] is 1/dir[a] when that is trustworthy (see float_bounds.hpp), +-inf for a
+// inv_dir[a] is 1/dir[a] when that is trustworthy (see detail/float_bounds.hpp), +-inf for a
 // zero component (sign of the zero kept: 1/-0 = -inf), and NaN when the axis cannot be
 // bounded: a nonzero component outside [2^-100, 2^100], or an origin coordinate beyond
 // kMaxCoordinate. A NaN split distance makes every variant visit both children with the

@@ -2,16 +2,12 @@
 // fuzzers, the benchmark and the `kdtrav` tool all enumerate it, so a variant added here
 // gets the whole battery of checks without further code.
 //
-// A variant V is a type with
-//   static constexpr const char* name;                       // stable, as `kdtrav variants` prints
-//   struct Data;                                              // what a prepared query needs
-//   static std::size_t aux_bytes(const TreeView&);            // caller memory for auxiliary data
-//   static Status prepare(const TreeView&, std::span<std::byte> aux, Data&);
-//   static std::uint64_t max_steps(const Data&);              // documented bound on steps per query
-//   template <Query, class Intersector, class Observer>
-//   static Hit trace(const Data&, const Ray&, Intersector&, Observer&);
+// Every variant satisfies the Variant concept (contracts.hpp); the static_assert below
+// checks them all at once.
 #pragma once
 #include <string_view>
+
+#include "kdtrav/contracts.hpp"
 
 #include "kdtrav/variants/brute_force.hpp"
 #include "kdtrav/variants/recursive_direction.hpp"
@@ -30,7 +26,7 @@
 
 namespace kdtrav {
 
-template <class... Vs>
+template <Variant... Vs>
 struct VariantList {
     static constexpr std::size_t size = sizeof...(Vs);
 };
@@ -38,6 +34,9 @@ struct VariantList {
 using Variants = VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart,
                              ShortStackPushdown, StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless,
                              Branchless2v, RecursiveDirection2v, Ropes, RopeTrees, Backtrack, SparseBoxes>;
+
+static_assert([]<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),
+              "every registered variant satisfies the Variant contract");
 
 // Calls f.template operator()<V>() for every registered variant, in registry order.
 template <class F>

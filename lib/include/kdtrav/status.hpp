@@ -12,7 +12,7 @@ enum class Status : std::uint8_t {
     too_many_triangles,   // more triangles than the node format can reference
     invalid_tree,         // a tree view failed validation (see validate_tree)
     stack_too_small,      // a fixed-capacity stack cannot hold the tree's depth
-    invalid_ray,          // checked API only: NaN/inf components, zero direction, bad interval
+    invalid_ray,          // check_ray(): NaN/inf components, zero direction, bad interval
 };
 
 // A short, stable, human-readable name for a status (no allocation, no I/O).

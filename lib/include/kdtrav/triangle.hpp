@@ -5,7 +5,7 @@
 // one of the triangles sharing it: the edge functions are evaluated in a ray-aligned
 // sheared frame where they depend only on the edge's two vertices, with exact signs.
 #pragma once
-#include "kdtrav/inline.hpp"
+#include "kdtrav/detail/inline.hpp"
 #include <cstdint>
 #include <limits>
 

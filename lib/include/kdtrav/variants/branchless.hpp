@@ -21,36 +21,38 @@
 // Memory per ray: tree.depth + 1 entries (the node on top is stored too, and a step writes
 // one slot above the pending ones), 12 bytes each, or 8 with TwoValueEntries
 // (branchless-2v). Step bound: nodes.size(), as for every stack traversal
-// (stack_traversal.hpp): the same nodes as recursive-direction.
+// (detail/stack_traversal.hpp): the same nodes as recursive-direction.
 #pragma once
 #include <cstddef>
 #include <span>
 
-#include "kdtrav/stack_entry.hpp"
-#include "kdtrav/stack_preparation.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/stack_entries.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav {
 
-template <std::uint32_t StackCapacity = kMaxTreeDepth, class Entries = ThreeValueEntries>
-struct BranchlessT : StackPreparation<StackCapacity> {
+template <std::uint32_t StackCapacity = kMaxTreeDepth, class Entries = detail::ThreeValueEntries>
+struct BranchlessT : detail::StackPreparation<StackCapacity> {
     static constexpr const char* name = Entries::two_values ? "branchless-2v" : "branchless";
-    using typename StackPreparation<StackCapacity>::Data;
+    using typename detail::StackPreparation<StackCapacity>::Data;
     using Entry = typename Entries::Entry;
     static constexpr std::size_t stack_bytes = sizeof(Entry) * (StackCapacity + 1);
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
-        const RayPrecomputed pre(ray);
-        const TInterval interval = root_interval(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return detail::run_query<Q, BranchlessT>(d.tree, ray, intersector, observer);
+    }
 
+    template <class Context>
+    KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, detail::TInterval interval) {
+        const TreeView& tree = q.tree;
         Entries entries(interval.lo);
         // slots[0, sp) are pending far children, slots[sp] the node being traversed. At an
         // inner node of depth k at most k entries are pending, so sp <= k and the write at
-        // sp + c stays <= k + 1 <= tree.depth: tree.depth + 1 slots suffice.
+        // sp + c stays <= k + 1 <= tree.depth: tree.depth + 1 slots suffice. A raw array,
+        // not detail/stacks.hpp's FixedStack: each step writes the slot above the top
+        // whether or not it is kept, which is the point of the branch-free update.
         Entry slots[StackCapacity + 1];
         std::uint32_t sp = 0;
         std::uint32_t index = 0;
@@ -58,27 +60,27 @@ struct BranchlessT : StackPreparation<StackCapacity> {
         while (true) {
             Node node = tree.nodes[index];
             while (!node.is_leaf()) {
-                observer.inner_node(index);
-                const SplitCrossing c = cross_split(pre, node, index, t0, t1);
+                q.observer.inner_node(index);
+                const detail::SplitCrossing c = detail::cross_split(pre, node, index, t0, t1);
                 slots[sp] = entries.far_entry(c, t0, t1);
                 sp += static_cast<std::uint32_t>(c.visit_far);
                 slots[sp] = entries.near_entry(c, t0);
                 sp -= static_cast<std::uint32_t>(!c.visit_near);
-                observer.stack_depth(sp);
+                q.observer.stack_depth(sp);
                 index = Entries::node(slots[sp]);
                 t1 = Entries::exit_distance(slots[sp]);
                 node = tree.nodes[index];
             }
-            intersect_leaf<Q>(tree, index, node, t0, t1, ray.tmin, intersector, best, observer);
-            if (done_after_leaf<Q>(best)) return best;
+            q.visit_leaf(index, node, t0, t1);
+            if (q.done()) return;
             entries.leaf_exit(t1);
             // Pop to the next pending entry that may still hold a hit no farther than the
             // best one (the same rule as recursive-direction).
             do {
-                if (sp == 0) return best;
+                if (sp == 0) return;
                 --sp;
                 t0 = entries.entry_distance(slots[sp]);
-            } while (t0 > best.t);
+            } while (t0 > q.best.t);
             index = Entries::node(slots[sp]);
             t1 = Entries::exit_distance(slots[sp]);
         }
@@ -86,6 +88,6 @@ struct BranchlessT : StackPreparation<StackCapacity> {
 };
 
 using Branchless = BranchlessT<>;
-using Branchless2v = BranchlessT<kMaxTreeDepth, TwoValueEntries>;
+using Branchless2v = BranchlessT<kMaxTreeDepth, detail::TwoValueEntries>;
 
 }  // namespace kdtrav

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <span>
 
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav {
 
@@ -25,15 +25,16 @@ struct BruteForce {
     static std::uint64_t max_steps(const Data& d) { return d.primitive_count; }
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        Hit best = initial_hit(ray);
-        if (!is_well_formed(ray)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        const TreeView no_tree;
+        auto q = detail::make_query<Q>(no_tree, ray, intersector, observer);
+        if (!is_well_formed(ray)) return q.best;
         for (std::uint32_t prim = 0; prim < d.primitive_count; ++prim) {
             observer.primitive_test(prim);
-            intersector(prim, ray.tmin, best);
-            if (done_after_leaf<Q>(best)) break;
+            q.test(prim, ray.tmin, q.best);
+            if (q.done()) break;
         }
-        return best;
+        return q.best;
     }
 };
 

@@ -14,7 +14,7 @@
 // split distance is computed only when both children are visited.
 //
 // Robustness. The stored points are computed from t with rounding, so a point is here a
-// PointBox (point_bounds.hpp) that provably contains the exact point o + t d for the
+// PointBox (detail/point_bounds.hpp) that provably contains the exact point o + t d for the
 // record's ts. "a <= s" becomes "the whole box of a is <= s", "a >= s" likewise, and these
 // comparisons are exact. They give "left only" or "right only" only when the exact segment
 // provably stays in that closed half-space; it may touch the plane (closed cells: a point on
@@ -47,41 +47,46 @@
 //
 // Memory per ray: tree.depth + 1 records of 36 bytes (node, two distances, a 24-byte box),
 // plus the entry record. Step bound: nodes.size(), as every stack traversal
-// (stack_traversal.hpp: each node is entered at most once).
+// (detail/stack_traversal.hpp: each node is entered at most once).
 #pragma once
 #include <cstddef>
 #include <span>
 
-#include "kdtrav/point_bounds.hpp"
-#include "kdtrav/stack_preparation.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/point_bounds.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav {
 
 template <std::uint32_t StackCapacity = kMaxTreeDepth>
-struct RecursiveHavranT : StackPreparation<StackCapacity> {
+struct RecursiveHavranT : detail::StackPreparation<StackCapacity> {
     static constexpr const char* name = "recursive-havran";
-    using typename StackPreparation<StackCapacity>::Data;
+    using typename detail::StackPreparation<StackCapacity>::Data;
 
     // A point of the ray at a split plane (or the query's entry or exit point).
     struct Record {
         std::uint32_t node;  // the far child entered from this point (unused in record 0)
         float t_lo;          // entry distance of the far child
         float t_hi;          // exit distance of the near child
-        PointBox box;        // contains the exact o + t d for every t in [t_lo, t_hi]
+        detail::PointBox box;        // contains the exact o + t d for every t in [t_lo, t_hi]
     };
     static_assert(sizeof(Record) == 36, "node, two distances, two corners");
     static constexpr std::size_t stack_bytes = sizeof(Record) * (StackCapacity + 2);
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
-        const RayPrecomputed pre(ray);
-        const TInterval interval = root_interval(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return detail::run_query<Q, RecursiveHavranT>(d.tree, ray, intersector, observer);
+    }
 
-        // At most tree.depth crossings are pending (one per ancestor), above record 0.
+    template <class Context>
+    KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, detail::TInterval interval) {
+        using detail::ray_point_box;
+        const TreeView& tree = q.tree;
+        const Ray& ray = q.ray;
+        // At most tree.depth crossings are pending (one per ancestor), above record 0. A
+        // raw array, not detail/stacks.hpp's FixedStack: record 0 is the query's exit
+        // point, which the inner loop reads through the same top index as every pushed
+        // record, so it needs no branch for "nothing pending".
         Record records[StackCapacity + 1];
         std::uint32_t top = 0;
         records[0] = {0, interval.hi, interval.hi, ray_point_box(ray.org, ray.dir, interval.hi)};
@@ -90,7 +95,7 @@ struct RecursiveHavranT : StackPreparation<StackCapacity> {
         while (true) {
             Node node = tree.nodes[index];
             while (!node.is_leaf()) {
-                observer.inner_node(index);
+                q.observer.inner_node(index);
                 const Record& exit = records[top];
                 const int axis = node.axis();
                 const float split = node.split();
@@ -108,27 +113,26 @@ struct RecursiveHavranT : StackPreparation<StackCapacity> {
                     }
                 }
                 // N4, P4, or an endpoint within its error of the plane (Z1 among them).
-                const SplitCrossing c = cross_split(pre, node, index, entry.t_lo, exit.t_hi);
+                const detail::SplitCrossing c = detail::cross_split(pre, node, index, entry.t_lo, exit.t_hi);
                 if (c.visit_near && c.visit_far) {
                     records[top + 1] = {c.far_child, c.far_t0, c.near_t1,
-                                        ray_segment_box(ray.org, ray.dir, c.far_t0, c.near_t1)};
+                                        detail::ray_segment_box(ray.org, ray.dir, c.far_t0, c.near_t1)};
                     ++top;
-                    observer.stack_depth(top);
+                    q.observer.stack_depth(top);
                 }
                 // cross_split clips no interval when it keeps one child only, so entry and
                 // exit records stay as they are.
                 index = c.visit_near ? c.near_child : c.far_child;
                 node = tree.nodes[index];
             }
-            intersect_leaf<Q>(tree, index, node, entry.t_lo, records[top].t_hi, ray.tmin, intersector, best,
-                              observer);
-            if (done_after_leaf<Q>(best)) return best;
+            q.visit_leaf(index, node, entry.t_lo, records[top].t_hi);
+            if (q.done()) return;
             // The far child of the crossing on top is next; its exit is the record below.
             // Skip cells that start beyond the best hit (recursive-direction's rule).
             do {
-                if (top == 0) return best;
+                if (top == 0) return;
                 entry = records[top--];
-            } while (entry.t_lo > best.t);
+            } while (entry.t_lo > q.best.t);
             index = entry.node;
         }
     }

@@ -9,7 +9,7 @@
 // >= 0. So that case visits the origin's child only, with the interval unchanged.
 //
 // Every other case goes to the shared, proven classification cross_split
-// (split_crossing.hpp), which agrees with the origin-based one there:
+// (detail/split_crossing.hpp), which agrees with the origin-based one there:
 // - the origin strictly on one side, moving toward the plane: the origin's child is the
 //   child the direction enters first, i.e. cross_split's near child, and its widened
 //   comparisons decide "near only / far only / both";
@@ -26,15 +26,17 @@
 // Otherwise the two visit the same nodes in the same order.
 //
 // Memory per ray: tree.depth stack entries of 12 bytes (8 with TwoValueEntries). Step bound:
-// nodes.size(), see stack_traversal.hpp.
+// nodes.size(), see detail/stack_traversal.hpp.
 #pragma once
-#include "kdtrav/stack_traversal.hpp"
+#include "kdtrav/detail/stack_traversal.hpp"
 
 namespace kdtrav {
 
-class OriginOrder {
+namespace detail {
+
+class OriginClassifier {
 public:
-    explicit constexpr OriginOrder(const Ray& ray) : org_(ray.org), dir_(ray.dir) {}
+    explicit constexpr OriginClassifier(const Ray& ray) : org_(ray.org), dir_(ray.dir) {}
 
     constexpr SplitCrossing operator()(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0,
                                        float t1) const {
@@ -54,8 +56,10 @@ private:
     Vec3 org_, dir_;
 };
 
-template <std::uint32_t StackCapacity = kMaxTreeDepth, class Entries = ThreeValueEntries>
-struct RecursiveOriginT : StackTraversal<OriginOrder, Entries, StackCapacity> {
+}  // namespace detail
+
+template <std::uint32_t StackCapacity = kMaxTreeDepth, class Entries = detail::ThreeValueEntries>
+struct RecursiveOriginT : detail::StackTraversal<detail::OriginClassifier, Entries, StackCapacity> {
     static constexpr const char* name = Entries::two_values ? "recursive-origin-2v" : "recursive-origin";
 };
 

@@ -7,19 +7,20 @@
 // Epsilon-free. Algorithm 1 moves the search point "a small epsilon" past the leaf's
 // exit, which loops forever or skips cells when the epsilon does not fit the scale (the
 // survey's own caveat). Here the next leaf is located by its ray-order position in the
-// tree instead of a nudged point (descend.hpp): one pending far child is remembered
+// tree instead of a nudged point (detail/ray_order_engine.hpp): one pending far child is remembered
 // during a descent, and after the leaf the descent from the root walks to that subtree
 // by its index, recomputing every interval with the same classification (cross_split).
 // Memory: one 12-byte entry and two indices per query; no stack.
 //
-// Step bound: restart_family_max_steps (descend.hpp): nodes + leaves * depth, one
+// Step bound: restart_family_max_steps (detail/ray_order_engine.hpp): nodes + leaves * depth, one
 // restart walk of at most depth inner nodes per leaf visited.
 #pragma once
-#include "kdtrav/descend.hpp"
+#include "kdtrav/detail/ray_order_engine.hpp"
 
 namespace kdtrav {
 
-struct Sequential : RayOrderVariant<CircularStack<1>, NextSubtree::relocate, RestartFrom::root> {
+struct Sequential : detail::RayOrderVariant<detail::CircularStack<detail::NodeInterval, 1>, detail::NextSubtree::relocate,
+                                          detail::RestartFrom::root> {
     static constexpr const char* name = "sequential";
 };
 

@@ -5,28 +5,18 @@
 // interval [t_lo, t_hi] that provably contains the exact value, by stepping the float
 // a fixed number of units in the last place (ulps) down and up.
 #pragma once
-#include "kdtrav/inline.hpp"
+#include "kdtrav/detail/inline.hpp"
 #include <bit>
 #include <cstdint>
 #include <limits>
 
-namespace kdtrav {
+#include "kdtrav/limits.hpp"
+
+namespace kdtrav::detail {
 
 // Unit roundoff of binary32: |fl(x op y) - (x op y)| <= kUnitRoundoff * |x op y| for
 // results in the normal range.
 inline constexpr float kUnitRoundoff = 0x1p-24f;
-
-// Largest coordinate magnitude the library guarantees its bounds for: 2^100 (about
-// 1.27e30). With |plane|, |org| <= 2^100 the difference plane - org cannot overflow.
-// The builder rejects larger vertices; a ray whose origin is larger on some axis gets
-// no culling on that axis (see RayPrecomputed).
-inline constexpr float kMaxCoordinate = 0x1p100f;
-
-// Direction components are trusted for 1/d when 2^-100 <= |d| <= 2^100: then 1/d is a
-// normal float with relative error <= u. Smaller nonzero or larger components get no
-// culling on their axis (their split distances are treated as unknown).
-inline constexpr float kMinTrustedDirection = 0x1p-100f;
-inline constexpr float kMaxTrustedDirection = 0x1p100f;
 
 // How far the computed split distance t = fl(fl(plane - org) * fl(1/d)) may lie from the
 // exact (plane - org) / d. Three roundings, each relative error <= u, give
@@ -53,7 +43,7 @@ KDTRAV_INLINE constexpr float from_ordered_bits(std::int64_t i) {
 }
 
 // The float k ulps above x; +inf stays +inf and NaN stays NaN, so that a NaN split
-// distance keeps meaning "unknown: visit both sides" (see split_crossing.hpp).
+// distance keeps meaning "unknown: visit both sides" (see detail/split_crossing.hpp).
 KDTRAV_INLINE constexpr float step_up(float x, std::uint32_t ulps) {
     if (x != x) return x;
     return from_ordered_bits(ordered_bits(x) + ulps);
@@ -76,11 +66,4 @@ KDTRAV_INLINE constexpr TInterval widen_split_distance(float t) {
     return {step_down(t, kSplitDistanceUlps), step_up(t, kSplitDistanceUlps)};
 }
 
-constexpr bool is_finite(float x) {
-    return x == x && x != std::numeric_limits<float>::infinity() &&
-           x != -std::numeric_limits<float>::infinity();
-}
-
-constexpr float abs(float x) { return x < 0.0f ? -x : x; }
-
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

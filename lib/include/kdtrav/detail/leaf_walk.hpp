@@ -9,9 +9,9 @@
 //
 // THE GERM. For a parameter tau, the germ of the ray at tau is o + t d for
 // tau < t < tau + eps, every small enough eps: where the ray goes next. A closed cell
-// "holds the germ" if it contains it. The walk keeps one parameter tau (ray_param.hpp:
+// "holds the germ" if it contains it. The walk keeps one parameter tau (detail/ray_param.hpp:
 // a float or a plane crossing, never nudged) and a leaf X holding the germ at tau, and
-// only ever takes decisions that order() proves (ray_param.hpp):
+// only ever takes decisions that compare() proves (detail/ray_param.hpp):
 //
 // - germ_child(): at an inner node holding the germ, the child holding it: the near
 //   child if tau is before the split crossing, the far one if at or after it (on the
@@ -26,13 +26,13 @@
 // any node whose cell contains the whole face (and the space beyond it) holds the germ:
 // the walk never lands in a cell that only touches the ray in a point.
 //
-// COINCIDENCES. When order() cannot decide (the ray passes within rounding of a cell
+// COINCIDENCES. When compare() cannot decide (the ray passes within rounding of a cell
 // edge or vertex, crosses two planes within rounding of each other, or an interval
 // end lies within rounding of a face), or the ray lies in a split plane or a face of
 // the current cell (so in the closed cells on both sides of it: two sequences of cells
 // to follow at once, which a walk cannot), the walk does not guess: it hands the rest of
 // the ray, from the lower bound of the current parameter, to the ray-order engine of
-// descend.hpp (kd-push-down, stackless), which visits exactly the leaves the recursive
+// detail/ray_order_engine.hpp (kd-push-down, stackless), which visits exactly the leaves the recursive
 // traversal visits with its conservative intervals. The walk is thus exact where it
 // decides and as conservative as the recursive traversal where it cannot.
 //
@@ -46,14 +46,15 @@
 // PROGRESS. The leaf after X holds the germ at X's exit e, so its own exit is > e: the
 // exits strictly increase and no leaf is visited twice by the walk.
 #pragma once
+#include <concepts>
 #include <cstdint>
 #include <limits>
 
-#include "kdtrav/descend.hpp"
-#include "kdtrav/ray_param.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/ray_order_engine.hpp"
+#include "kdtrav/detail/ray_param.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 // A link that leads nowhere (a face on the scene box), and "undecided" for the walk.
 inline constexpr std::uint32_t kNoLink = 0xFFFFFFFFu;
@@ -91,9 +92,9 @@ constexpr std::uint32_t germ_child(const WalkRay& ray, const Node& node, std::ui
         if (o == split) return kUndecided;  // in the plane, so in both closed children: see lies_in_face()
         left = o < split;
     } else {
-        const Order o = ray.order(tau, ray.crossing(axis, split));
-        if (o == Order::unknown) return kUndecided;
-        const bool near = o == Order::less;  // at the crossing the ray moves to the far side
+        const Comparison o = ray.compare(tau, ray.crossing(axis, split));
+        if (o == Comparison::unknown) return kUndecided;
+        const bool near = o == Comparison::less;  // at the crossing the ray moves to the far side
         left = near != ray.negative(axis);
     }
     return left ? index + 1 : node.right_child();
@@ -129,9 +130,9 @@ constexpr CellExit exit_cell(const WalkRay& ray, const Box& cell) {
     for (int a = 0; a < 3; ++a) {
         if (ray.dir()[a] == 0.0f) continue;  // parallel to the faces of this axis
         const RayParam p = ray.crossing(a, far_face(ray, cell, a));
-        const Order o = e.axis < 0 ? Order::less : ray.order(p, e.t);
-        if (o == Order::unknown || o == Order::equal) return {p, -1};  // an edge or vertex
-        if (o == Order::less) e = {p, a};
+        const Comparison o = e.axis < 0 ? Comparison::less : ray.compare(p, e.t);
+        if (o == Comparison::unknown || o == Comparison::equal) return {p, -1};  // an edge or vertex
+        if (o == Comparison::less) e = {p, a};
     }
     return e;
 }
@@ -171,15 +172,15 @@ constexpr Start segment_start(const WalkRay& ray, const Box& bounds, float tmin,
         const bool negative = ray.negative(a);
         const RayParam entry = ray.crossing(a, negative ? bounds.hi[a] : bounds.lo[a]);
         ends[end_count++] = ray.crossing(a, negative ? bounds.lo[a] : bounds.hi[a]);
-        const Order o = ray.order(entry, lo);
-        if (o == Order::unknown) return Start::undecided;
-        if (o == Order::greater) lo = entry;
+        const Comparison o = ray.compare(entry, lo);
+        if (o == Comparison::unknown) return Start::undecided;
+        if (o == Comparison::greater) lo = entry;
     }
     bool decided = true;
     for (int i = 0; i < end_count; ++i) {
-        const Order o = ray.order(lo, ends[i]);
-        if (o == Order::greater) return Start::miss;
-        if (o == Order::unknown) decided = false;
+        const Comparison o = ray.compare(lo, ends[i]);
+        if (o == Comparison::greater) return Start::miss;
+        if (o == Comparison::unknown) decided = false;
     }
     if (!decided) return Start::undecided;
     start = lo;
@@ -187,33 +188,33 @@ constexpr Start segment_start(const WalkRay& ray, const Box& bounds, float tmin,
 }
 
 // The hand-over: the rest of the query from parameter `from` on, on the ray-order engine
-// (kd-push-down, descend.hpp), with the hits found so far. The engine visits every leaf
-// whose conservative interval (the recursive traversal's, from a root interval starting
-// at `from`) is non-empty and starts no later than the best hit, so it covers the
-// segment from any parameter >= from; `from` is always the lower bound of a parameter
-// the walk has covered up to.
-template <Query Q, class Intersector, class Observer>
-inline void finish_in_ray_order(const TreeView& tree, const WalkRay& walk_ray, const Ray& ray, float from, Hit& best,
-                                Intersector& intersector, Observer& observer) {
-    TInterval interval = root_interval(tree, walk_ray.pre(), ray);
+// (kd-push-down, detail/ray_order_engine.hpp), with the hits found so far. The engine
+// visits every leaf whose conservative interval (the recursive traversal's, from a root
+// interval starting at `from`) is non-empty and starts no later than the best hit, so it
+// covers the segment from any parameter >= from; `from` is always the lower bound of a
+// parameter the walk has covered up to.
+template <class Context>
+inline void finish_in_ray_order(Context& q, const WalkRay& walk_ray, float from) {
+    q.observer.restart();  // the engine starts from the root
+    TInterval interval = root_interval(q.tree, walk_ray.pre(), q.ray);
     if (from > interval.lo) interval.lo = from;  // from is never NaN (RayParam bounds)
     if (!(interval.lo <= interval.hi)) return;
-    NodeInterval subtree{0, interval.lo, interval.hi};
-    RayOrderTraversal<CircularStack<1>, NextSubtree::relocate, RestartFrom::pushdown, Observer> engine(
-        tree, walk_ray.pre(), subtree, observer);
-    while (true) {
-        const NodeInterval leaf = engine.descend(subtree, best.t);
-        intersect_leaf<Q>(tree, leaf.node, tree.nodes[leaf.node], leaf.t0, leaf.t1, ray.tmin, intersector, best,
-                          observer);
-        if (done_after_leaf<Q>(best)) return;
-        if (!engine.next(best.t, subtree)) return;
-    }
+    RayOrderWalk<CircularStack<NodeInterval, 1>, NextSubtree::relocate, RestartFrom::pushdown>::walk(
+        q, walk_ray.pre(), interval);
 }
 
 // A leaf reached by the walk, with its closed cell.
 struct LeafPosition {
     std::uint32_t index = 0;
     Box cell;
+};
+
+// How an auxiliary-data variant finds the next leaf.
+template <class P>
+concept LeafWalkPolicy = requires(P& policy, const WalkRay& ray, const RayParam& start, LeafPosition& at,
+                                  const CellExit& exit, NullObserver& observer) {
+    { policy.first(ray, start, at, observer) } -> std::same_as<std::uint32_t>;
+    { policy.next(ray, at, exit, observer) } -> std::same_as<std::uint32_t>;
 };
 
 // The query loop of every auxiliary-data variant. A Policy supplies
@@ -223,19 +224,18 @@ struct LeafPosition {
 //       the leaf holding the germ at exit.t, after `at`;
 // each returning the leaf index, kNoLink (the ray leaves the scene) or kUndecided.
 // Malformed rays (is_well_formed) and empty trees are misses.
-template <Query Q, class Policy, class Intersector, class Observer>
-inline Hit walk_leaves(const TreeView& tree, const Ray& ray, Policy& policy, Intersector& intersector,
+template <Query Q, LeafWalkPolicy Policy, class Intersector, class Observer>
+inline Hit walk_leaves(const TreeView& tree, const Ray& ray, Policy& policy, const Intersector& intersector,
                        Observer& observer) {
-    Hit best = initial_hit(ray);
-    if (tree.empty() || !is_well_formed(ray)) return best;
+    auto q = make_query<Q>(tree, ray, intersector, observer);
+    if (tree.empty() || !is_well_formed(ray)) return q.best;
     const WalkRay walk_ray(ray);
     RayParam tau;
     const Start start = segment_start(walk_ray, tree.bounds, ray.tmin, ray.tmax, tau);
-    if (start == Start::miss) return best;
+    if (start == Start::miss) return q.best;
     auto hand_over = [&](float from) {
-        observer.restart();  // the engine starts from the root
-        finish_in_ray_order<Q>(tree, walk_ray, ray, from > ray.tmin ? from : ray.tmin, best, intersector, observer);
-        return best;
+        finish_in_ray_order(q, walk_ray, from > ray.tmin ? from : ray.tmin);
+        return q.best;
     };
     if (start == Start::undecided) return hand_over(ray.tmin);
     LeafPosition at;
@@ -246,15 +246,15 @@ inline Hit walk_leaves(const TreeView& tree, const Ray& ray, Policy& policy, Int
         // The leaf's interval for the observer: float bounds of [tau, exit].
         const float t0 = tau.bounds.lo > ray.tmin ? tau.bounds.lo : ray.tmin;
         const float t1 = exit.t.bounds.hi < ray.tmax ? exit.t.bounds.hi : ray.tmax;
-        intersect_leaf<Q>(tree, at.index, tree.nodes[at.index], t0, t1, ray.tmin, intersector, best, observer);
-        if (done_after_leaf<Q>(best)) return best;
+        q.visit_leaf(at.index, tree.nodes[at.index], t0, t1);
+        if (q.done()) return q.best;
         // Covered up to the exit: done once it provably reaches the best hit (or tmax).
         // Within rounding of it (a hit on the exit face, tmax on it) the walk goes on,
         // which can only cover more.
-        const Order reached = walk_ray.order(exit.t, RayParam::plain(best.t));
-        if (reached == Order::equal || reached == Order::greater) return best;
+        const Comparison reached = walk_ray.compare(exit.t, RayParam::plain(q.best.t));
+        if (reached == Comparison::equal || reached == Comparison::greater) return q.best;
         const std::uint32_t leaf = policy.next(walk_ray, at, exit, observer);
-        if (leaf == kNoLink) return best;
+        if (leaf == kNoLink) return q.best;
         if (leaf == kUndecided) return hand_over(exit.t.bounds.lo);
         tau = exit.t;
     }
@@ -263,7 +263,7 @@ inline Hit walk_leaves(const TreeView& tree, const Ray& ray, Policy& policy, Int
 // The slot of a face among a leaf's six links.
 constexpr int face_slot(int axis, bool hi_face) { return 2 * axis + (hi_face ? 1 : 0); }
 
-// The step bound of the hand-over (descend.hpp), which a query runs at most once.
+// The step bound of the hand-over (detail/ray_order_engine.hpp), which a query runs at most once.
 constexpr std::uint64_t hand_over_max_steps(const TreeView& tree) { return restart_family_max_steps(tree); }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -1,10 +1,10 @@
-// What every stack traversal (stack_traversal.hpp, branchless, recursive-havran) needs
+// What every stack traversal (detail/stack_traversal.hpp, branchless, recursive-havran) needs
 // before its first ray: nothing but the tree, and a stack of StackCapacity entries. The
 // pending entries are far children (or crossings) of distinct ancestors of the current
 // node, so a tree deeper than the stack is refused here, once, instead of being checked
 // on every push.
 //
-// Step bound: each node is entered at most once per query (stack_traversal.hpp gives
+// Step bound: each node is entered at most once per query (detail/stack_traversal.hpp gives
 // the argument), so a query takes at most nodes.size() steps.
 #pragma once
 #include <cstddef>
@@ -14,7 +14,7 @@
 #include "kdtrav/status.hpp"
 #include "kdtrav/tree.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 template <std::uint32_t StackCapacity>
 struct StackPreparation {
@@ -31,4 +31,4 @@ struct StackPreparation {
     static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
 };
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

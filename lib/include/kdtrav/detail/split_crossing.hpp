@@ -2,7 +2,7 @@
 // a kd-tree. This is the one place that decides which children a ray segment touches.
 //
 // The ray is at parameter interval [t0, t1] inside the node's closed cell. The exact
-// distance t* to the split plane lies in widen_split_distance(t) (float_bounds.hpp), so
+// distance t* to the split plane lies in widen_split_distance(t) (detail/float_bounds.hpp), so
 //   near child: [t0, min(t1, t_hi)], visited iff t0 <= t_hi,
 //   far child:  [max(t0, t_lo), t1], visited iff t_lo <= t1,
 // which visits every child the exact segment touches, including a point contact on the
@@ -17,14 +17,15 @@
 //   comparison with NaN is false, so both children are visited with the whole interval;
 // - an untrusted axis (RayPrecomputed) has inv_dir NaN: both children, whole interval.
 #pragma once
-#include "kdtrav/inline.hpp"
+#include "kdtrav/detail/inline.hpp"
 #include <cstdint>
 
 #include "kdtrav/box.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 #include "kdtrav/node.hpp"
 #include "kdtrav/ray.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct SplitCrossing {
     std::uint32_t near_child, far_child;
@@ -63,4 +64,4 @@ KDTRAV_INLINE constexpr TInterval clip_to_box(const RayPrecomputed& ray, const B
     return r;
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

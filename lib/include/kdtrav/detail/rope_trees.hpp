@@ -21,9 +21,9 @@
 #include <cstdint>
 #include <span>
 
-#include "kdtrav/ropes.hpp"
+#include "kdtrav/detail/ropes.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct FaceTreeNode {
     std::uint32_t kd_node;  // inner: the kd node whose split this is; leaf: the kd leaf
@@ -52,4 +52,4 @@ std::size_t rope_tree_bytes(const TreeView& tree);
 // short; an empty tree gives empty data and ok.
 Status build_rope_trees(const TreeView& tree, std::span<std::byte> aux, RopeTreeData& out);
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -3,10 +3,10 @@
 // points (recursive-havran) compare these boxes with split planes, so every comparison is
 // exact and a point within its rounding error of a plane is recognized as such.
 #pragma once
-#include "kdtrav/float_bounds.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 #include "kdtrav/ray.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 // Error bound of p = fl(o + q), q = fl(t * d), against the exact P = o + t * d.
 // With u = 2^-24 and round to nearest:
@@ -63,4 +63,4 @@ constexpr PointBox ray_segment_box(const Vec3& org, const Vec3& dir, float t_lo,
     return b;
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

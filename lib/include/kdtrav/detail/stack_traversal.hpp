@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stack-based ("recursive") traversal loop of survey section 3.2, Algorithm 2, written
 // once and parameterized by
-//   Order:   how the near and far child of an inner node are chosen and which of them the
-//            segment touches (a callable returning a SplitCrossing), and
-//   Entries: what a stack entry holds (stack_entry.hpp: three values or two).
+//   Classifier: how the near and far child of an inner node are chosen and which of them
+//               the segment touches (a callable returning a SplitCrossing), and
+//   Entries:    what a stack entry holds (detail/stack_entries.hpp: three values or two).
 // The named variants (recursive-origin, recursive-direction-2v, ...) are instances.
 //
 // Step bound: each node has exactly one parent and is entered at most once per query: the
@@ -12,39 +13,38 @@
 // node, so at most tree.depth of them; prepare() refuses deeper trees.
 #pragma once
 #include <cstddef>
-#include <span>
 
-#include "kdtrav/fixed_stack.hpp"
-#include "kdtrav/stack_preparation.hpp"
-#include "kdtrav/stack_entry.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/query_context.hpp"
+#include "kdtrav/detail/stack_entries.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
+#include "kdtrav/detail/stacks.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 // Near/far by the sign of the direction (Keller 1998, Wald 2004): cross_split itself.
-struct DirectionOrder {
-    explicit constexpr DirectionOrder(const Ray&) {}
+struct DirectionClassifier {
+    explicit constexpr DirectionClassifier(const Ray&) {}
     constexpr SplitCrossing operator()(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0,
                                        float t1) const {
         return cross_split(pre, node, index, t0, t1);
     }
 };
 
-template <class Order, class Entries, std::uint32_t StackCapacity>
+template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity>
 struct StackTraversal : StackPreparation<StackCapacity> {
     using typename StackPreparation<StackCapacity>::Data;
     using Entry = typename Entries::Entry;
     static constexpr std::size_t stack_bytes = sizeof(Entry) * StackCapacity;
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        const TreeView& tree = d.tree;
-        Hit best = initial_hit(ray);
-        const RayPrecomputed pre(ray);
-        const TInterval interval = root_interval(tree, pre, ray);
-        if (!(interval.lo <= interval.hi)) return best;
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return run_query<Q, StackTraversal>(d.tree, ray, intersector, observer);
+    }
 
-        const Order order(ray);
+    template <class Context>
+    KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
+        const TreeView& tree = q.tree;
+        const Classifier classify(q.ray);
         Entries entries(interval.lo);
         FixedStack<Entry, StackCapacity> stack;
         std::uint32_t index = 0;
@@ -52,8 +52,8 @@ struct StackTraversal : StackPreparation<StackCapacity> {
         while (true) {
             Node node = tree.nodes[index];
             while (!node.is_leaf()) {
-                observer.inner_node(index);
-                const SplitCrossing c = order(pre, node, index, t0, t1);
+                q.observer.inner_node(index);
+                const SplitCrossing c = classify(pre, node, index, t0, t1);
                 if (!c.visit_near) {
                     index = c.far_child;
                     t0 = c.far_t0;
@@ -62,25 +62,24 @@ struct StackTraversal : StackPreparation<StackCapacity> {
                         // The far child is usually far away in the depth-first layout;
                         // fetching it now hides the cache miss its pop would take.
                         prefetch(tree.nodes.data() + c.far_child);
-                        stack.push(entries.far_entry(c, t0, t1));
-                        observer.stack_depth(stack.size());
+                        stack.push(entries.far_entry(c, t0, t1), q.observer);
                     }
                     index = c.near_child;
                     t1 = c.near_t1;
                 }
                 node = tree.nodes[index];
             }
-            intersect_leaf<Q>(tree, index, node, t0, t1, ray.tmin, intersector, best, observer);
-            if (done_after_leaf<Q>(best)) return best;
+            q.visit_leaf(index, node, t0, t1);
+            if (q.done()) return;
             entries.leaf_exit(t1);
             // The next cell that may still hold a hit no farther than the best one.
             Entry next;
             float next_t0;
             do {
-                if (stack.empty()) return best;
+                if (stack.empty()) return;
                 next = stack.pop();
                 next_t0 = entries.entry_distance(next);
-            } while (next_t0 > best.t);
+            } while (next_t0 > q.best.t);
             index = Entries::node(next);
             t0 = next_t0;
             t1 = Entries::exit_distance(next);
@@ -88,4 +87,4 @@ struct StackTraversal : StackPreparation<StackCapacity> {
     }
 };
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -17,10 +17,10 @@
 #include <cstdint>
 #include <span>
 
-#include "kdtrav/leaf_walk.hpp"
-#include "kdtrav/node_rank.hpp"
+#include "kdtrav/detail/leaf_walk.hpp"
+#include "kdtrav/detail/node_rank.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct LeafLinks {
     Box cell;                  // the leaf's closed cell
@@ -43,4 +43,4 @@ std::size_t rope_bytes(const TreeView& tree);
 // Status::arena_too_small if `aux` is short; an empty tree gives empty data and ok.
 Status build_ropes(const TreeView& tree, std::span<std::byte> aux, RopeData& out);
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -13,10 +13,10 @@
 #include <cstdint>
 #include <span>
 
-#include "kdtrav/leaf_walk.hpp"
-#include "kdtrav/node_rank.hpp"
+#include "kdtrav/detail/leaf_walk.hpp"
+#include "kdtrav/detail/node_rank.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct AugmentedRecord {
     Box cell;                // the node's closed cell
@@ -43,4 +43,4 @@ std::size_t augmented_bytes(const TreeView& tree, std::uint32_t k);
 // `aux` is short; an empty tree gives empty data and ok.
 Status build_augmented_nodes(const TreeView& tree, std::uint32_t k, std::span<std::byte> aux, AugmentedNodes& out);
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

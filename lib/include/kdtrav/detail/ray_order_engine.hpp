@@ -42,10 +42,10 @@
 #include <cstdint>
 #include <span>
 
-#include "kdtrav/short_stack.hpp"
-#include "kdtrav/traversal_common.hpp"
+#include "kdtrav/detail/stacks.hpp"
+#include "kdtrav/detail/query_context.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 // How the traversal reaches the next subtree after a leaf.
 enum class NextSubtree : std::uint8_t {
@@ -65,7 +65,7 @@ struct RayOrderPosition {
     bool enter;
 };
 
-// Worst-case steps of a query of any variant built on RayOrderTraversal (see above):
+// Worst-case steps of a query of any variant built on RayOrderEngine (see above):
 // nodes.size() steps of descents plus depth steps per restart, with at most one restart
 // per leaf of the tree, (nodes.size() + 1) / 2 leaves in a full binary tree.
 constexpr std::uint64_t restart_family_max_steps(const TreeView& tree) {
@@ -73,10 +73,10 @@ constexpr std::uint64_t restart_family_max_steps(const TreeView& tree) {
     return nodes + (nodes + 1) / 2 * tree.depth;
 }
 
-template <class Pending, NextSubtree kNext, RestartFrom kFrom, class Observer>
-class RayOrderTraversal {
+template <PendingStack Pending, NextSubtree kNext, RestartFrom kFrom, class Observer>
+class RayOrderEngine {
 public:
-    constexpr RayOrderTraversal(const TreeView& tree, const RayPrecomputed& pre, NodeInterval root,
+    constexpr RayOrderEngine(const TreeView& tree, const RayPrecomputed& pre, NodeInterval root,
                                 Observer& observer)
         : tree_(tree), pre_(pre), observer_(observer), root_(root), pushdown_(root), finished_(root.node) {}
 
@@ -185,26 +185,23 @@ private:
     std::uint32_t finished_;  // root of the last subtree entered or skipped
 };
 
-// A whole query on the engine: the loop every restart-family variant's trace() is.
-template <class Pending, NextSubtree kNext, RestartFrom kFrom, Query Q, class Intersector, class Observer>
-inline Hit trace_in_ray_order(const TreeView& tree, const Ray& ray, Intersector& intersector, Observer& observer) {
-    Hit best = initial_hit(ray);
-    const RayPrecomputed pre(ray);
-    const TInterval interval = root_interval(tree, pre, ray);
-    if (!(interval.lo <= interval.hi)) return best;
-
-    RayOrderTraversal<Pending, kNext, kFrom, Observer> walk(tree, pre, {0, interval.lo, interval.hi}, observer);
-    NodeInterval subtree{0, interval.lo, interval.hi};
-    while (true) {
-        const NodeInterval leaf = walk.descend(subtree, best.t);
-        intersect_leaf<Q>(tree, leaf.node, tree.nodes[leaf.node], leaf.t0, leaf.t1, ray.tmin, intersector, best,
-                          observer);
-        if (done_after_leaf<Q>(best)) return best;
-        if (!walk.next(best.t, subtree)) return best;
+// A whole query on the engine, from the interval `interval` on: the loop every
+// restart-family variant's trace() is, and the leaf walk's hand-over (detail/leaf_walk.hpp).
+template <class Pending, NextSubtree kNext, RestartFrom kFrom>
+struct RayOrderWalk {
+    template <class Context>
+    KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
+        NodeInterval subtree{0, interval.lo, interval.hi};
+        RayOrderEngine<Pending, kNext, kFrom, typename Context::ObserverType> engine(q.tree, pre, subtree, q.observer);
+        while (true) {
+            const NodeInterval leaf = engine.descend(subtree, q.best.t);
+            q.visit_leaf(leaf.node, q.tree.nodes[leaf.node], leaf.t0, leaf.t1);
+            if (q.done() || !engine.next(q.best.t, subtree)) return;
+        }
     }
-}
+};
 
-// The registry interface (registry.hpp) of a restart-family variant; each variant
+// The Variant interface (contracts.hpp) of a restart-family variant; each variant
 // header derives from it and adds its name. No auxiliary data: a view of the tree.
 template <class Pending, NextSubtree kNext, RestartFrom kFrom>
 struct RayOrderVariant {
@@ -230,9 +227,9 @@ struct RayOrderVariant {
     }
 
     template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, Intersector& intersector, Observer& observer) {
-        return trace_in_ray_order<Pending, kNext, kFrom, Q>(d.tree, ray, intersector, observer);
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        return run_query<Q, RayOrderWalk<Pending, kNext, kFrom>>(d.tree, ray, intersector, observer);
     }
 };
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

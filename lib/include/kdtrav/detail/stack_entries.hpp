@@ -8,7 +8,8 @@
 //   WSCG 2010 (survey section 5.4): "the entry distance can be taken as exit distance of
 //   the traversed node". Memory per ray drops from 12 to 8 bytes per stack level.
 //
-// The interface every policy offers (the traversal holds one per query):
+// The interface every policy offers (the StackEntries concept of contracts.hpp; the
+// traversal holds one per query):
 //   struct Entry;                                         // what the stack stores
 //   explicit Policy(float root_t0);                       // the query's root entry distance
 //   Entry far_entry(const SplitCrossing&, float t0, float t1) const;
@@ -18,23 +19,34 @@
 //   static float exit_distance(const Entry&);             // t1
 //   static std::uint32_t node(const Entry&);
 #pragma once
+#include <concepts>
 #include <cstdint>
 
-#include "kdtrav/float_bounds.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 #include "kdtrav/node.hpp"
-#include "kdtrav/split_crossing.hpp"
+#include "kdtrav/detail/split_crossing.hpp"
+#include "kdtrav/detail/stacks.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
+
+// What a stack-based traversal keeps per pending far child (stack_entries.hpp).
+template <class E>
+concept StackEntries = requires(E& entries, const E& read, const SplitCrossing& c, float t,
+                                const typename E::Entry& entry) {
+    E(t);                                                            // from the root entry distance
+    { read.far_entry(c, t, t) } -> std::same_as<typename E::Entry>;  // the far child of a crossing
+    { read.near_entry(c, t) } -> std::same_as<typename E::Entry>;
+    entries.leaf_exit(t);                                            // after each leaf, its exit distance
+    { read.entry_distance(entry) } -> std::same_as<float>;           // t0 when popped
+    { E::exit_distance(entry) } -> std::same_as<float>;              // t1
+    { E::node(entry) } -> std::same_as<std::uint32_t>;
+};
 
 class ThreeValueEntries {
 public:
     static constexpr bool two_values = false;
 
-    struct Entry {
-        std::uint32_t node;
-        float t0, t1;
-    };
-    static_assert(sizeof(Entry) == 12, "three 4-byte values");
+    using Entry = NodeInterval;
 
     explicit constexpr ThreeValueEntries(float /*root_t0*/) {}
 
@@ -52,12 +64,12 @@ public:
 // popped, the last leaf L visited lies in that near subtree. Exit distances only shrink on
 // the way down (near child: min(t1, t_hi); far child and popped entries: the pusher's t1),
 // so L's exit <= N's near_t1 = min(t1, t_hi), where [t_lo, t_hi] is the widened split
-// distance (split_crossing.hpp). t_hi and t_lo are 2 * kSplitDistanceUlps apart in the
+// distance (detail/split_crossing.hpp). t_hi and t_lo are 2 * kSplitDistanceUlps apart in the
 // ordered-bits sense (both step from the same computed t; a clamp at +-inf only brings them
 // closer), so
 //     step_down(exit of L, 2 * kSplitDistanceUlps) <= step_down(t_hi, 2 * 8) <= t_lo <= far_t0,
 // i.e. the recovered entry distance is never later than the three-value one: the far
-// child's interval can only grow, by at most 16 ulps, and coverage (DESIGN.md SC) holds.
+// child's interval can only grow, by at most 16 ulps, and segment coverage (SC, docs/contract.md) holds.
 //
 // The argument needs the split distance to be a number. When it is NaN (a ray lying in the
 // plane, an untrusted axis) cross_split leaves both children with the parent's whole
@@ -103,4 +115,6 @@ private:
     float last_exit_;
 };
 
-}  // namespace kdtrav
+static_assert(StackEntries<ThreeValueEntries> && StackEntries<TwoValueEntries>);
+
+}  // namespace kdtrav::detail

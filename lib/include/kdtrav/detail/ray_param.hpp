@@ -1,24 +1,24 @@
-// Ray parameters the leaf walk (leaf_walk.hpp) compares: a float t (tmin, tmax, a hit
+// Ray parameters the leaf walk (detail/leaf_walk.hpp) compares: a float t (tmin, tmax, a hit
 // distance) or the crossing of the ray with an axis-aligned plane, kept as (axis, plane)
 // so that two crossings of one plane are recognized as the same parameter.
 //
-// order() answers only what it can prove:
+// compare() answers only what it can prove:
 // - two crossings of the same axis: by their plane coordinates (exact; the sign of dir
 //   orders them), equal when the planes are;
 // - two floats: by value;
 // - otherwise by enclosures: each crossing carries the widened split distance of
-//   float_bounds.hpp (the interval cross_split relies on), and disjoint enclosures order
-//   the exact values. Overlapping enclosures give Order::unknown: the two parameters are
+//   detail/float_bounds.hpp (the interval cross_split relies on), and disjoint enclosures order
+//   the exact values. Overlapping enclosures give Comparison::unknown: the two parameters are
 //   within rounding of each other (an edge or vertex of the cells, an interval end or an
 //   origin on a face), and the caller must not guess.
 #pragma once
 #include <cstdint>
 #include <limits>
 
-#include "kdtrav/float_bounds.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 #include "kdtrav/ray.hpp"
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct RayParam {
     static constexpr std::int8_t kPlain = -1;
@@ -30,7 +30,7 @@ struct RayParam {
     static constexpr RayParam plain(float t) { return {t, kPlain, {t, t}}; }
 };
 
-enum class Order : std::int8_t { less, equal, greater, unknown };
+enum class Comparison : std::int8_t { less, equal, greater, unknown };
 
 // A well-formed ray (is_well_formed) with its crossings.
 class WalkRay {
@@ -44,7 +44,7 @@ public:
 
     // Whether widen_split_distance(distance_to_plane(axis, plane)) is a proven enclosure:
     // the axis is trusted (RayPrecomputed: inv_dir not NaN) and |plane| <= kMaxCoordinate,
-    // the range float_bounds.hpp derives its bound for.
+    // the range detail/float_bounds.hpp derives its bound for.
     constexpr bool enclosure_holds(int axis, float plane) const {
         const float inv = pre_.inv_dir[axis];
         return inv == inv && abs(plane) <= kMaxCoordinate;
@@ -62,15 +62,15 @@ public:
         return p;
     }
 
-    constexpr Order order(const RayParam& a, const RayParam& b) const {
+    constexpr Comparison compare(const RayParam& a, const RayParam& b) const {
         if (a.axis == b.axis) {  // both floats, or two crossings of one axis
             const bool flip = a.axis != RayParam::kPlain && dir_[a.axis] < 0.0f;
-            if (a.plane == b.plane) return Order::equal;
-            return (a.plane < b.plane) != flip ? Order::less : Order::greater;
+            if (a.plane == b.plane) return Comparison::equal;
+            return (a.plane < b.plane) != flip ? Comparison::less : Comparison::greater;
         }
-        if (a.bounds.hi < b.bounds.lo) return Order::less;
-        if (a.bounds.lo > b.bounds.hi) return Order::greater;
-        return Order::unknown;
+        if (a.bounds.hi < b.bounds.lo) return Comparison::less;
+        if (a.bounds.lo > b.bounds.hi) return Comparison::greater;
+        return Comparison::unknown;
     }
 
 private:
@@ -79,4 +79,4 @@ private:
     Vec3 dir_;
 };
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -9,7 +9,7 @@
 #define KDTRAV_INLINE inline
 #endif
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 // A read prefetch hint; no effect where the compiler has no such builtin.
 KDTRAV_INLINE void prefetch(const void* address) {
@@ -20,4 +20,4 @@ KDTRAV_INLINE void prefetch(const void* address) {
 #endif
 }
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

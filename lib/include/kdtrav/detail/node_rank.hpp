@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <span>
 
-namespace kdtrav {
+namespace kdtrav::detail {
 
 struct RankWord {
     std::uint32_t members;  // bit j: node 32 * w + j has a record
@@ -28,4 +28,4 @@ struct NodeRank {
     }
 };
 
-}  // namespace kdtrav
+}  // namespace kdtrav::detail

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+// The numeric limits of the contract (docs/contract.md): the coordinate range the library
+// guarantees its error bounds for, and the direction components it trusts for 1/d.
+#pragma once
+#include <limits>
+
+namespace kdtrav {
+
+// Largest coordinate magnitude the library guarantees its bounds for: 2^100 (about
+// 1.27e30). With |plane|, |org| <= 2^100 the difference plane - org cannot overflow.
+// The builder rejects larger vertices; a ray whose origin is larger on some axis gets
+// no culling on that axis (see RayPrecomputed).
+inline constexpr float kMaxCoordinate = 0x1p100f;
+
+// Direction components are trusted for 1/d when 2^-100 <= |d| <= 2^100: then 1/d is a
+// normal float with relative error <= u. Smaller nonzero or larger components get no
+// culling on their axis (their split distances are treated as unknown).
+inline constexpr float kMinTrustedDirection = 0x1p-100f;
+inline constexpr float kMaxTrustedDirection = 0x1p100f;
+
+constexpr bool is_finite(float x) {
+    return x == x && x != std::numeric_limits<float>::infinity() &&
+           x != -std::numeric_limits<float>::infinity();
+}
+
+constexpr float abs(float x) { return x < 0.0f ? -x : x; }
+
+}  // namespace kdtrav
