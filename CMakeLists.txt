@@ -22,7 +22,7 @@ option(KDTRAV_FUZZ "Build libFuzzer harnesses (clang only); replay drivers are a
 option(KDTRAV_INSTALL "Install rules: headers, library, CMake package kdtrav::kdtrav, kdtrav.pc" ${PROJECT_IS_TOP_LEVEL})
 
 # The library: freestanding-minded, no exceptions, no RTTI, no FMA contraction, so
-# results are the same bits on every target (docs/firmware.md, docs/robustness.md).
+# results are the same bits on every target (docs/contract.md, determinism).
 add_subdirectory(lib)
 if(KDTRAV_INSTALL)
   include(cmake/install.cmake)

@@ -238,8 +238,8 @@ inline std::size_t make_scene(std::span<Triangle> out) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The rays. Several groups aim at the places where traversal is fragile (DESIGN.md
-// section 4): zero and -0 direction components, origins exactly on split planes (taken
+// The rays. Several groups aim at the places where traversal is fragile (docs/contract.md,
+// "Where these bite"): zero and -0 direction components, origins exactly on split planes (taken
 // from the built tree, which is the same bits on both machines), rays lying in a plane,
 // segment ends on surfaces, origins inside closed meshes, untrusted magnitudes and
 // malformed rays. Returns the ray count (0 if out is too small).
