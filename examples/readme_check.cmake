@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: Apache-2.0
+# Fails unless the README's "Using the library" code block is examples/first_trace.cpp,
+# line for line (without the file's license line). cmake -DREADME=... -DEXAMPLE=... -P
+file(READ "${README}" readme)
+file(READ "${EXAMPLE}" example)
+string(REGEX REPLACE "^// SPDX-License-Identifier:[^\n]*\n" "" example "${example}")
+string(FIND "${readme}" "## Using the library" section)
+if(section EQUAL -1)
+  message(FATAL_ERROR "README.md has no '## Using the library' section")
+endif()
+string(SUBSTRING "${readme}" ${section} -1 readme)
+string(FIND "${readme}" "```cpp\n" open)
+if(open EQUAL -1)
+  message(FATAL_ERROR "README.md: no ```cpp block after '## Using the library'")
+endif()
+math(EXPR start "${open} + 7")
+string(SUBSTRING "${readme}" ${start} -1 readme)
+string(FIND "${readme}" "```" close)
+string(SUBSTRING "${readme}" 0 ${close} block)
+if(NOT block STREQUAL example)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/readme_block.cpp" "${block}")
+  message(FATAL_ERROR "README.md's 'Using the library' block differs from ${EXAMPLE}; "
+                      "the block as read is in ${CMAKE_CURRENT_BINARY_DIR}/readme_block.cpp (diff them)")
+endif()
+string(REGEX MATCHALL "\n" lines "${block}")
+list(LENGTH lines count)
+message(STATUS "README block == ${EXAMPLE} (${count} lines)")
