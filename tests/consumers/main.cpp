@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // A program outside kdtrav that uses it as a package: builds a tree over two triangles
-// in memory it owns and prints the version. Built by tests/consumers/find_package,
+// in memory it owns, traces a ray through it and prints the version. Built by tests/consumers/find_package,
 // tests/consumers/add_subdirectory and by pkg-config (scripts/check_consumers.sh).
 #include <array>
 #include <cstddef>
 #include <cstdio>
 #include <vector>
 
-#include "kdtrav/build.hpp"
+#include "kdtrav/kdtrav.hpp"
 #include "kdtrav/version.hpp"
 
 int main() {
@@ -22,7 +22,8 @@ int main() {
         std::printf("kdtrav %s: build failed, status %d\n", KDTRAV_VERSION_STRING, static_cast<int>(built.status));
         return 1;
     }
-    std::printf("kdtrav %s: built a tree over %zu triangles in %zu of %zu bytes\n", KDTRAV_VERSION_STRING,
-                triangles.size(), built.bytes_used, arena.size());
-    return 0;
+    const kdtrav::Hit hit = kdtrav::trace(built.tree, triangles, kdtrav::Ray{{0.75f, 0.75f, -1.0f}, {0, 0, 1}});
+    std::printf("kdtrav %s: built a tree over %zu triangles in %zu of %zu bytes, hit triangle %u at t = %g\n",
+                KDTRAV_VERSION_STRING, triangles.size(), built.bytes_used, arena.size(), hit.prim, hit.t);
+    return hit.prim == 1 ? 0 : 1;
 }
