@@ -225,6 +225,7 @@ TEST_F(ToolTest, MalformedRaysAreMisses) {
         EXPECT_NE(hits[0].prim, 0xFFFFFFFFu) << variant;
         EXPECT_NEAR(hits[0].t, 4.03f, 0.1f) << variant;
         for (int i = 1; i < 5; ++i) EXPECT_EQ(hits[i].prim, 0xFFFFFFFFu) << variant << " ray " << i;
+        EXPECT_NE(r.out.find("4, the first is ray 1"), std::string::npos) << "counted and located: " << r.out;
     }
 }
 

@@ -47,16 +47,19 @@ int cmd_trace(const std::vector<std::string>& args) {
     const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits);
     if (!support::write_hits(out_path, hits, error)) throw Failure(error);
 
-    std::size_t found = 0, malformed = 0;
+    // check_ray names the rays every variant answers with a miss; the first one is
+    // reported by its record index, so that it can be found in the file.
+    std::size_t found = 0, malformed = 0, first_malformed = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         found += hits[i].found();
-        malformed += !is_well_formed(rays[i]);
+        if (check_ray(rays[i]) == Status::invalid_ray && malformed++ == 0) first_malformed = i;
     }
     const auto mrays = [&](double s) { return s > 0 ? rays.size() / s / 1e6 : 0.0; };
     Table t;
     t.add_row({"rays", count(rays.size())});
     t.add_row({"hits", count(found)});
-    if (malformed) t.add_row({"malformed rays (misses)", count(malformed)});
+    if (malformed)
+        t.add_row({"malformed rays (misses)", count(malformed) + ", the first is ray " + count(first_malformed)});
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
     t.add_row({"build time", fixed(scene.build_seconds, 3) + " s wall"});
     t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
