@@ -1,6 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host-side support shared by the tool, tests, verifier, fuzzers and bench. The
 # standard library is allowed here; it is never linked into firmware.
 add_library(kdtrav_support STATIC
+  camera.cpp
   default_scene.cpp
   image.cpp
   mesh_io.cpp
@@ -14,3 +16,7 @@ target_link_libraries(kdtrav_support PUBLIC kdtrav)
 find_package(ZLIB REQUIRED)
 target_link_libraries(kdtrav_support PRIVATE ZLIB::ZLIB)
 target_compile_options(kdtrav_support PRIVATE -Wall -Wextra -Werror)
+
+# The test kit (testkit/): scenes, rays, references and trees for tests/, verify/,
+# fuzz/, tools/ and bench/. Host only, like everything here.
+add_subdirectory(testkit)

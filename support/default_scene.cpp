@@ -99,7 +99,7 @@ void add_box(const Lattice& box, std::vector<Triangle>& out) {
 // A latitude-longitude sphere: `stacks` bands from pole to pole (y axis), `slices`
 // around. The seam reuses the first column by index (j mod slices), so no vertex is
 // duplicated and the mesh is closed. Triangles face outward.
-Part uv_sphere(std::array<double, 3> c, double r, int slices, int stacks) {
+Part uv_sphere_part(std::array<double, 3> c, double r, int slices, int stacks) {
     Part part;
     const Index north = part.add(to_float(c[0], c[1] + r, c[2]));
     for (int i = 1; i < stacks; ++i) {
@@ -238,16 +238,30 @@ Mesh default_scene() {
     std::vector<Triangle>& out = mesh.triangles;
     out.reserve(140000);
     add_room(out);
-    uv_sphere({30.0, 10.0, 30.0}, 8.0, 128, 96).append_to(out);
-    uv_sphere({12.0, 5.0, 45.0}, 4.5, 64, 48).append_to(out);
-    uv_sphere({48.0, 6.0, 14.0}, 5.0, 64, 48).append_to(out);
-    uv_sphere({45.25, 3.0, 45.75}, 0.75, 32, 16).append_to(out);
-    uv_sphere({20.0, 22.0, 15.0}, 3.0, 48, 32).append_to(out);
+    uv_sphere_part({30.0, 10.0, 30.0}, 8.0, 128, 96).append_to(out);
+    uv_sphere_part({12.0, 5.0, 45.0}, 4.5, 64, 48).append_to(out);
+    uv_sphere_part({48.0, 6.0, 14.0}, 5.0, 64, 48).append_to(out);
+    uv_sphere_part({45.25, 3.0, 45.75}, 0.75, 32, 16).append_to(out);
+    uv_sphere_part({20.0, 22.0, 15.0}, 3.0, 48, 32).append_to(out);
     GeodesicSphere().build({14.0, 6.0, 16.0}, 5.0, 5).append_to(out);
     torus({44.0, 12.0, 40.0}, 5.0, 1.5, 128, 48).append_to(out);
     add_boxes(out);
     add_coplanar_stack(out);
     return mesh;
+}
+
+MeshLoadResult load_mesh_or_default(const std::string& path) {
+    if (!path.empty() && path != kDefaultSceneArgument) return load_mesh(path);
+    MeshLoadResult r;
+    r.mesh = default_scene();
+    r.ok = true;
+    return r;
+}
+
+std::vector<Triangle> uv_sphere(Vec3 center, float radius, int slices, int stacks) {
+    std::vector<Triangle> out;
+    uv_sphere_part({center[0], center[1], center[2]}, radius, slices, stacks).append_to(out);
+    return out;
 }
 
 }  // namespace kdtrav::support

@@ -10,4 +10,16 @@ namespace kdtrav::support {
 
 Mesh default_scene();
 
+// The mesh argument of a command line naming the default scene instead of a file.
+inline constexpr const char* kDefaultSceneArgument = "@default";
+
+// The default scene for kDefaultSceneArgument or an empty path, else load_mesh(path).
+MeshLoadResult load_mesh_or_default(const std::string& path);
+
+// A closed latitude-longitude sphere, as the default scene makes them: `stacks` bands
+// from pole to pole (on the y axis), `slices` around (slices >= 3, stacks >= 2), every
+// shared vertex computed once, so that neighbouring triangles share bit-identical
+// vertices; outward-facing. Rounded to float, so only nearly convex.
+std::vector<Triangle> uv_sphere(Vec3 center, float radius, int slices, int stacks);
+
 }  // namespace kdtrav::support

@@ -1,9 +1,11 @@
 // Host-side meshes: triangles in file face order, polygons fan-triangulated as
 // (0,1,2), (0,2,3), ..., so that triangle i of a Mesh is the `prim` id i in hit files.
 #pragma once
+#include <span>
 #include <string>
 #include <vector>
 
+#include "kdtrav/box.hpp"
 #include "kdtrav/triangle.hpp"
 
 namespace kdtrav::support {
@@ -40,5 +42,20 @@ MeshLoadResult load_mesh(const std::string& path);
 MeshLoadResult parse_ply(const std::string& bytes, const std::string& name);
 MeshLoadResult parse_obj(const std::string& bytes, const std::string& name);
 MeshLoadResult parse_stl(const std::string& bytes, const std::string& name);
+
+// The bounding box of a triangle's vertices, and of a mesh's (empty for no triangles).
+inline Box bounds_of(const Triangle& t) {
+    Box b;
+    b.extend(t.v0);
+    b.extend(t.v1);
+    b.extend(t.v2);
+    return b;
+}
+inline Box bounds_of(std::span<const Triangle> triangles) {
+    Box b;
+    for (const Triangle& t : triangles)
+        for (const Vec3& v : {t.v0, t.v1, t.v2}) b.extend(v);
+    return b;
+}
 
 }  // namespace kdtrav::support

@@ -27,9 +27,7 @@ file(GLOB KDTRAV_TOOL_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd
 add_executable(kdtrav_tool
   main.cpp
   args.cpp
-  camera.cpp
   mesh_input.cpp
-  ray_gen.cpp
   render.cpp
   report.cpp
   table.cpp
@@ -38,7 +36,7 @@ add_executable(kdtrav_tool
 )
 target_include_directories(kdtrav_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)  # `kdtrav verify --threads`
-target_link_libraries(kdtrav_tool PRIVATE kdtrav_support kdtrav_embree_peer Threads::Threads)
+target_link_libraries(kdtrav_tool PRIVATE kdtrav_support kdtrav_testkit kdtrav_embree_peer Threads::Threads)
 target_compile_options(kdtrav_tool PRIVATE -Wall -Wextra -Werror)
 # `build/kdtrav`, not `build/tools/kdtrav`.
 set_target_properties(kdtrav_tool PROPERTIES OUTPUT_NAME kdtrav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -15,9 +15,9 @@
 #include "mesh_input.hpp"
 #include "progress.hpp"
 #include "ray_file.hpp"
-#include "ray_gen.hpp"
 #include "report.hpp"
 #include "table.hpp"
+#include "testkit/rays.hpp"
 #include "tracing.hpp"
 
 namespace kdtrav::tool {
@@ -141,12 +141,12 @@ Rays bench_rays(const ParsedArgs& args, const Box& box) {
     if (source == "primary") {
         const ImageSize size = parse_size(args.string_or("--size", "1024x1024"), "--size");
         r.kind = "primary " + std::to_string(size.width) + "x" + std::to_string(size.height);
-        r.rays = primary_rays(frame_box(box, size.width, size.height));
+        r.rays = testkit::primary_rays(support::frame_box(box, size.width, size.height));
     } else if (source == "random") {
         const std::uint64_t n = args.integer("--count", std::uint64_t{1} << 20, 1, std::uint64_t{1} << 27);
         const std::uint64_t seed = args.integer("--seed", 1, 0, UINT64_MAX);
         r.kind = "random (seed " + std::to_string(seed) + ")";
-        r.rays = random_rays(box, n, seed);
+        r.rays = testkit::uniform_rays(box, n, seed);
     } else {
         std::string error;
         if (!support::read_rays(source, r.rays, error)) throw Failure(error);
@@ -415,7 +415,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     if (parsed.flag("--any-hit")) queries.push_back(Query::any_hit);
 
     const support::Mesh mesh = load_input_mesh(parsed.positionals.empty() ? "" : parsed.positionals[0]);
-    const Rays rays = bench_rays(parsed, bounds_of(mesh.triangles));
+    const Rays rays = bench_rays(parsed, support::bounds_of(mesh.triangles));
     // One untimed build (progress bar, and the error message if the mesh is rejected),
     // then K timed builds into the same arena: the timing is the library's alone.
     support::BuiltScene scene = build_or_fail(mesh, config, true);

@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "mesh_input.hpp"
 #include "ray_file.hpp"
-#include "ray_gen.hpp"
+#include "testkit/rays.hpp"
 
 namespace kdtrav::tool {
 namespace {
@@ -18,7 +18,7 @@ constexpr std::uint64_t kMaxRays = std::uint64_t{1} << 27;  // a 4 GiB ray file
 std::vector<Ray> primary_rays_for_count(const Box& box, std::uint64_t count) {
     const int width = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
     const int height = static_cast<int>((count + width - 1) / width);
-    std::vector<Ray> rays = primary_rays(frame_box(box, width, height));
+    std::vector<Ray> rays = testkit::primary_rays(support::frame_box(box, width, height));
     rays.resize(count);
     return rays;
 }
@@ -54,13 +54,13 @@ int cmd_rays(const std::vector<std::string>& args) {
     if (parsed.find("--size") && parsed.find("--count")) throw UsageError("give --count or --size, not both");
 
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
-    const Box box = bounds_of(mesh.triangles);
+    const Box box = support::bounds_of(mesh.triangles);
     std::vector<Ray> rays;
     if (kind == "random") {
-        rays = random_rays(box, n, seed);
+        rays = testkit::uniform_rays(box, n, seed);
     } else if (const std::string* size_text = parsed.find("--size")) {
         const ImageSize size = parse_size(*size_text, "--size");
-        rays = primary_rays(frame_box(box, size.width, size.height));
+        rays = testkit::primary_rays(support::frame_box(box, size.width, size.height));
     } else {
         rays = primary_rays_for_count(box, n);
     }

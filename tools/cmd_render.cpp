@@ -44,7 +44,7 @@ int cmd_render(const std::vector<std::string>& args) {
 
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    const View view = trace_view(scene, variant, frame_box(bounds_of(scene.triangles), size.width, size.height));
+    const View view = trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
     const std::vector<WrittenImage> images{
         write_image(shade_view(scene, variant, view, shade, metric), out_path, shade, metric)};
 

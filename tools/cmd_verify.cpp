@@ -22,6 +22,7 @@
 #if KDTRAV_HAVE_VERIFY
 #include "progress.hpp"
 #include "properties.hpp"
+#include "testkit/rays.hpp"
 #endif
 
 namespace kdtrav::tool {
@@ -29,79 +30,27 @@ namespace kdtrav::tool {
 #if KDTRAV_HAVE_VERIFY
 namespace {
 
-// splitmix64: a fixed, portable generator, so a seed names the same rays everywhere.
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
-    float unit() { return static_cast<float>(next() >> 40) * 0x1p-24f; }  // [0, 1), exact
-    float between(float lo, float hi) { return lo + (hi - lo) * unit(); }
-
-private:
-    std::uint64_t state_;
-};
-
-Vec3 vertex(const Triangle& t, std::size_t k) { return k == 0 ? t.v0 : (k == 1 ? t.v1 : t.v2); }
-
-// The adversarial ray mix, one kind after another: uniform, through a vertex, along an
-// edge, axis-aligned (signed zeros), from a split plane (half of them inside it); every
-// 64th ray is malformed and must miss.
-Ray make_ray(std::size_t i, Random& rng, const support::BuiltScene& scene) {
-    const Box& b = scene.tree().bounds;
-    const auto& tris = scene.triangles;
-    auto inside = [&] {
-        Vec3 p;
-        for (int a = 0; a < 3; ++a) p[a] = rng.between(b.lo[a] - 0.1f * b.extent(a), b.hi[a] + 0.1f * b.extent(a));
-        return p;
+// The adversarial ray mix, one kind after another (the test kit's generators): random,
+// through a vertex or an edge midpoint, along an edge, axis-aligned (signed zeros), from
+// a split plane (half of them inside it); every 64th ray is made malformed and must miss.
+std::vector<Ray> verification_rays(const support::BuiltScene& scene, std::size_t count, std::uint64_t seed) {
+    testkit::Rng rng(seed);
+    const TreeView& tree = scene.tree();
+    const std::span<const Triangle> triangles = scene.triangles;
+    const std::size_t per_kind = count / 5 + 1;
+    const std::vector<Ray> kinds[5] = {
+        testkit::random_rays(rng, tree.bounds, per_kind),
+        testkit::vertex_rays(rng, tree.bounds, triangles, per_kind),
+        testkit::edge_rays(rng, triangles, per_kind),
+        testkit::axis_aligned_rays(rng, tree.bounds, triangles, per_kind),
+        testkit::split_plane_rays(rng, tree, per_kind),
     };
-    auto direction = [&] {
-        Vec3 d{rng.between(-1, 1), rng.between(-1, 1), rng.between(-1, 1)};
-        return d == Vec3{} ? Vec3{1, 0, 0} : d;
-    };
-    const float inf = std::numeric_limits<float>::infinity();
-    const Triangle& t = tris[rng.below(tris.size())];
-    if (i % 64 == 63) {  // malformed: NaN origin, zero direction, or tmin > tmax
-        const float nan = std::numeric_limits<float>::quiet_NaN();
-        const std::size_t k = rng.below(3);
-        if (k == 0) return {{nan, 0, 0}, direction(), 0.0f, inf};
-        if (k == 1) return {inside(), {-0.0f, 0.0f, -0.0f}, 0.0f, inf};
-        return {inside(), direction(), 2.0f, 1.0f};
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < count; ++i) {
+        const Ray& r = kinds[i % 5][i / 5];
+        rays.push_back(i % 64 == 63 ? testkit::malformed(r, i / 64) : r);
     }
-    switch (i % 5) {
-        case 0: return {inside(), direction(), 0.0f, inf};
-        case 1: {
-            const Vec3 o = inside(), target = vertex(t, rng.below(3));
-            return {o, target == o ? Vec3{1, 0, 0} : target - o, 0.0f, inf};
-        }
-        case 2: {
-            const std::size_t k = rng.below(3);
-            const Vec3 a = vertex(t, k), e = vertex(t, (k + 1) % 3) - a;
-            return {a - e * 0.5f, e == Vec3{} ? Vec3{0, 0, 1} : e, 0.0f, inf};
-        }
-        case 3: {
-            Vec3 d{rng.below(2) ? -0.0f : 0.0f, rng.below(2) ? -0.0f : 0.0f, rng.below(2) ? -0.0f : 0.0f};
-            d[static_cast<int>(rng.below(3))] = rng.below(2) ? -1.0f : 1.0f;
-            return {inside(), d, 0.0f, inf};
-        }
-        default: {
-            const auto& nodes = scene.tree().nodes;
-            Vec3 o = inside(), d = direction();
-            for (int tries = 0; tries < 16; ++tries) {
-                const Node& n = nodes[rng.below(nodes.size())];
-                if (n.is_leaf()) continue;
-                o[n.axis()] = n.split();
-                if (rng.below(2)) d[n.axis()] = rng.below(2) ? -0.0f : 0.0f;
-                break;
-            }
-            return {o, d == Vec3{} ? Vec3{1, 0, 0} : d, 0.0f, inf};
-        }
-    }
+    return rays;
 }
 
 // Checks the rays on `threads` threads, each a contiguous share, and merges the tallies
@@ -230,9 +179,8 @@ int verify_with(const support::Mesh& mesh, const Request& request) {
     }
     seconds.tree = since(tree_start);
     const auto rays_start = Clock::now();
-    std::vector<Ray> rays;  // made up front, in order, so a seed names the same rays for any thread count
-    Random rng(seed);
-    for (std::size_t i = 0; i < ray_count; ++i) rays.push_back(make_ray(i, rng, checker.scene()));
+    // Made up front, in order, so a seed names the same rays for any thread count.
+    const std::vector<Ray> rays = verification_rays(checker.scene(), ray_count, seed);
     const std::vector<verify::Tally> per_variant = check_rays(checker, rays, names.size(), threads);
     seconds.rays = since(rays_start);
 
@@ -287,8 +235,9 @@ int cmd_verify(const std::vector<std::string>& args) {
          {"--seed", "", "S", "seed of the ray generator (default 1)"},
          {"--threads", "", "N", "threads checking rays (default: one per core); the result does not depend on it"},
          json_option()},
-        "Rays: uniform, through vertices, along edges, axis-aligned with signed zeros, from split planes,\n"
-        "and every 64th ray malformed (NaN, zero direction, tmin > tmax).\n"
+        "Rays: random, through vertices and edge midpoints, along edges, axis-aligned with signed zeros,\n"
+        "from split planes, and every 64th ray malformed (NaN and infinite components, zero directions,\n"
+        "bad intervals).\n"
         "Properties (docs/verification.md): SC segment coverage, RC reference completeness, PC primitive\n"
         "coverage, D agreement with brute force, T termination, AH any-hit consistency, BR bad rays.\n"
         "MESH is a PLY or OBJ file; without it the built-in default scene is used. Exit status 1 on any\n"

@@ -6,29 +6,12 @@
 namespace kdtrav::tool {
 
 support::Mesh load_input_mesh(const std::string& path) {
-    support::Mesh mesh;
-    if (path.empty() || path == kDefaultSceneArgument) {
-        mesh = support::default_scene();
-        if (mesh.name.empty()) mesh.name = "default scene";
-    } else {
-        support::MeshLoadResult loaded = support::load_mesh(path);
-        if (!loaded.ok)
-            throw Failure(loaded.error.message.empty() ? path + ": cannot read mesh" : loaded.error.message);
-        mesh = std::move(loaded.mesh);
-        if (mesh.name.empty()) mesh.name = path;
-    }
+    support::MeshLoadResult loaded = support::load_mesh_or_default(path);
+    if (!loaded.ok) throw Failure(loaded.error.message.empty() ? path + ": cannot read mesh" : loaded.error.message);
+    support::Mesh mesh = std::move(loaded.mesh);
+    if (mesh.name.empty()) mesh.name = path;
     if (mesh.triangles.empty()) throw Failure(mesh.name + ": the mesh has no triangles");
     return mesh;
-}
-
-Box bounds_of(std::span<const Triangle> triangles) {
-    Box box;
-    for (const Triangle& t : triangles) {
-        box.extend(t.v0);
-        box.extend(t.v1);
-        box.extend(t.v2);
-    }
-    return box;
 }
 
 OptionSpec method_option() {

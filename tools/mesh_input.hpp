@@ -12,15 +12,10 @@
 
 namespace kdtrav::tool {
 
-// The MESH argument naming the built-in scene (support::default_scene()) instead of a file.
-inline constexpr const char* kDefaultSceneArgument = "@default";
-
-// Loads a mesh file, or the default scene for kDefaultSceneArgument or an empty path.
-// Failure names the file and where it is wrong; a mesh without triangles is a failure.
+// Loads a mesh file, or the default scene for "@default" or an empty path
+// (support::load_mesh_or_default). Failure names the file and where it is wrong; a mesh
+// without triangles is a failure.
 support::Mesh load_input_mesh(const std::string& path);
-
-// The bounding box of the triangles' vertices (empty box for no triangles).
-Box bounds_of(std::span<const Triangle> triangles);
 
 // --method sweep|binned, shared by every command that builds a tree.
 OptionSpec method_option();

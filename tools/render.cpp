@@ -7,7 +7,7 @@
 #include "errors.hpp"
 #include "heatmap.hpp"
 #include "image.hpp"
-#include "ray_gen.hpp"
+#include "testkit/rays.hpp"
 #include "tracing.hpp"
 
 namespace kdtrav::tool {
@@ -116,8 +116,8 @@ const char* shade_name(Shade shade) {
     return shade == Shade::cost ? "cost" : (shade == Shade::distance ? "distance" : "normal");
 }
 
-View trace_view(const support::BuiltScene& scene, std::string_view variant, const Camera& camera) {
-    View view{camera, primary_rays(camera), {}, {}, 0};
+View trace_view(const support::BuiltScene& scene, std::string_view variant, const support::Camera& camera) {
+    View view{camera, testkit::primary_rays(camera), {}, {}, 0};
     view.trace_time = trace_batch(scene, variant, Query::closest_hit, view.rays, view.hits);
     view.hit_count = static_cast<std::size_t>(
         std::count_if(view.hits.begin(), view.hits.end(), [](const Hit& h) { return h.found(); }));
@@ -141,7 +141,7 @@ namespace {
 
 double mrays(std::size_t rays, double seconds) { return seconds > 0 ? rays / seconds / 1e6 : 0.0; }
 
-std::string describe(const WrittenImage& image, const Camera& camera) {
+std::string describe(const WrittenImage& image, const support::Camera& camera) {
     std::string s = image.path + " (" + std::to_string(camera.width) + "x" + std::to_string(camera.height) + ", ";
     if (image.shade != Shade::cost) return s + shade_name(image.shade) + ")";
     const CostRange& r = image.cost;

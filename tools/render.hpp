@@ -41,14 +41,14 @@ const char* shade_name(Shade shade);               // "normal", "distance", "cos
 
 // The camera's primary rays and their closest hits.
 struct View {
-    Camera camera;
+    support::Camera camera;
     std::vector<Ray> rays;
     std::vector<Hit> hits;
     bench::Seconds trace_time;  // closest-hit tracing only (no ray generation, no shading)
     std::size_t hit_count = 0;
 };
 
-View trace_view(const support::BuiltScene& scene, std::string_view variant, const Camera& camera);
+View trace_view(const support::BuiltScene& scene, std::string_view variant, const support::Camera& camera);
 
 // Shade::cost: the range of the counts, and the top of the colour scale.
 struct CostRange {

@@ -1,10 +1,12 @@
-// A pinhole camera that frames a bounding box, used by `render`, `rays --kind primary`
-// and the bench's primary rays, so all three see the model the same way.
+// SPDX-License-Identifier: Apache-2.0
+// A pinhole camera that frames a bounding box, used by the tool's `render`, `rays --kind
+// primary` and `bench`, through the test kit's primary rays (testkit/rays.hpp), so all
+// of them see the model the same way.
 #pragma once
 #include "kdtrav/box.hpp"
 #include "kdtrav/ray.hpp"
 
-namespace kdtrav::tool {
+namespace kdtrav::support {
 
 struct Camera {
     Vec3 eye;
@@ -23,4 +25,4 @@ Camera frame_box(const Box& box, int width, int height);
 // tmin 0, tmax +inf.
 Ray camera_ray(const Camera& camera, int x, int y);
 
-}  // namespace kdtrav::tool
+}  // namespace kdtrav::support

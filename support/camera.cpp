@@ -1,9 +1,10 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "camera.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace kdtrav::tool {
+namespace kdtrav::support {
 namespace {
 
 struct D3 {
@@ -71,4 +72,4 @@ Ray camera_ray(const Camera& c, int x, int y) {
     return r;
 }
 
-}  // namespace kdtrav::tool
+}  // namespace kdtrav::support
