@@ -1,23 +1,20 @@
+# SPDX-License-Identifier: Apache-2.0
 # One GoogleTest executable per tests/test_*.cpp file, so that a file that fails to
-# compile breaks only its own target. Helpers shared by several tests live in
-# tests/support/ and are linked into every test.
+# compile breaks only its own target. Scenes, rays, references and test trees come from
+# the test kit (support/testkit/, kdtrav_testkit and its GoogleTest piece); tests/support/
+# holds the heap-allocation counter, which only tests may link: it replaces the global
+# allocation functions of the program it is linked into.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB KDTRAV_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(kdtrav_alloc_counter STATIC support/alloc_counter.cpp)
+target_include_directories(kdtrav_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "support/alloc_counter.hpp"
+
 file(GLOB KDTRAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-if(KDTRAV_TEST_SUPPORT)
-  add_library(kdtrav_test_support STATIC ${KDTRAV_TEST_SUPPORT})
-  target_include_directories(kdtrav_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(kdtrav_test_support PUBLIC kdtrav kdtrav_support GTest::gtest)
-endif()
 foreach(source ${KDTRAV_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE kdtrav kdtrav_support GTest::gtest_main)
-  if(KDTRAV_TEST_SUPPORT)
-    target_link_libraries(${name} PRIVATE kdtrav_test_support)
-  endif()
+  target_link_libraries(${name} PRIVATE kdtrav kdtrav_support kdtrav_testkit_gtest kdtrav_alloc_counter GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
   target_compile_definitions(${name} PRIVATE KDTRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

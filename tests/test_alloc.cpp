@@ -17,8 +17,10 @@
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"  // support::PreparedVariant
 #include "support/alloc_counter.hpp"
-#include "support/scenes.hpp"
-#include "support/variant_types.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
+#include "testkit/variant_types.hpp"
 
 namespace kdtrav {
 namespace {
@@ -136,7 +138,7 @@ TEST(AllocCounter, CountsOnlyTheCallingThread) {
 // The library.
 
 TEST(ZeroAllocation, Build) {
-    for (const test::Scene& s : test::standard_scenes()) {
+    for (const testkit::NamedScene& s : testkit::standard_scenes()) {
         for (int variant = 0; variant < 3; ++variant) {
             BuildConfig config;
             config.traversal_cost = variant == 1 ? 1.0f : 15.0f;
@@ -163,7 +165,7 @@ TEST(ZeroAllocation, Build) {
 }
 
 TEST(ZeroAllocation, BuildRejectingInput) {
-    std::vector<Triangle> tris = test::random_soup(4, 30);
+    std::vector<Triangle> tris = testkit::random_soup(4, 30);
     tris[17].v1[2] = std::numeric_limits<float>::quiet_NaN();
     std::vector<std::byte> arena(required_bytes(tris.size(), BuildConfig{}));
     ac::Scope scope;
@@ -175,16 +177,16 @@ TEST(ZeroAllocation, BuildRejectingInput) {
 
 template <class V>
 class ZeroAllocationTraversal : public ::testing::Test {};
-TYPED_TEST_SUITE(ZeroAllocationTraversal, test::GTestTypes<Variants>::type, test::VariantTestName);
+TYPED_TEST_SUITE(ZeroAllocationTraversal, testkit::GTestTypes<Variants>::type, testkit::VariantTestName);
 
 TYPED_TEST(ZeroAllocationTraversal, PrepareAndTrace) {
     using V = TypeParam;
-    for (const test::Scene& s : test::standard_scenes()) {
-        const test::TestTree t = test::build_test_tree(s.triangles);
+    for (const testkit::NamedScene& s : testkit::standard_scenes()) {
+        const testkit::TestTree t = testkit::build_test_tree(s.triangles);
         ASSERT_TRUE(t.ok());
-        const std::vector<Ray> rays = test::mixed_rays(7, t.tree(), t.triangles, 400);
+        const std::vector<Ray> rays = testkit::mixed_rays(7, t.tree(), t.triangles, 400);
         std::vector<Ray> all = rays;
-        for (const Ray& r : test::malformed_rays()) all.push_back(r);
+        for (const Ray& r : testkit::malformed_rays()) all.push_back(r);
         // Auxiliary memory comes from the caller: allocate it before counting.
         std::vector<std::byte> aux(V::aux_bytes(t.tree()));
         typename V::Data data{};

@@ -11,16 +11,16 @@
 #include <vector>
 
 #include "kdtrav/kdtrav.hpp"
-#include "support/scenes.hpp"
+#include "testkit/describe.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
 
 namespace kdtrav {
 namespace {
 
-bool same_bits(const Hit& a, const Hit& b) {
-    return std::bit_cast<std::uint32_t>(a.t) == std::bit_cast<std::uint32_t>(b.t) &&
-           std::bit_cast<std::uint32_t>(a.u) == std::bit_cast<std::uint32_t>(b.u) &&
-           std::bit_cast<std::uint32_t>(a.v) == std::bit_cast<std::uint32_t>(b.v) && a.prim == b.prim;
-}
+using testkit::same_hit;
 
 // The soup as a vertex buffer and index triples, each distinct vertex stored once.
 struct Indexed {
@@ -48,7 +48,7 @@ struct Indexed {
 };
 
 TEST(Api, IndexedMeshBuildsTheSameTreeAndTracesTheSameHits) {
-    const test::TestTree soup = test::build_test_tree(test::dyadic_grid_scene(7, 300));
+    const testkit::TestTree soup = testkit::build_test_tree(testkit::dyadic_grid_scene(7, 300));
     ASSERT_TRUE(soup.ok());
     const Indexed indexed(soup.triangles);
     ASSERT_LT(indexed.vertices.size(), 3 * soup.triangles.size()) << "the grid scene shares vertices";
@@ -63,10 +63,10 @@ TEST(Api, IndexedMeshBuildsTheSameTreeAndTracesTheSameHits) {
         ASSERT_EQ(from_mesh.status, Status::ok);
         ASSERT_EQ(from_soup.bytes_used, from_mesh.bytes_used);
         EXPECT_EQ(std::memcmp(a.data(), b.data(), from_soup.bytes_used), 0) << "the same nodes and references";
-        for (const Ray& ray : test::mixed_rays(3, from_mesh.tree, soup.triangles, 400)) {
+        for (const Ray& ray : testkit::mixed_rays(3, from_mesh.tree, soup.triangles, 400)) {
             const Hit want = trace(from_soup.tree, soup.triangles, ray);
-            EXPECT_TRUE(same_bits(trace(from_mesh.tree, indexed.mesh(), ray), want)) << test::describe(ray);
-            EXPECT_EQ(occluded(from_mesh.tree, indexed.mesh(), ray), want.found()) << test::describe(ray);
+            EXPECT_TRUE(same_hit(trace(from_mesh.tree, indexed.mesh(), ray), want)) << testkit::describe(ray);
+            EXPECT_EQ(occluded(from_mesh.tree, indexed.mesh(), ray), want.found()) << testkit::describe(ray);
         }
     }
 }
@@ -85,18 +85,18 @@ TEST(Api, IndexOutOfRangeIsRefusedWithItsTriangle) {
 // The one-call form is DefaultVariant with a NullObserver; every spelled-out form of the
 // same query gives the same bits, and the observer sees the work.
 TEST(Api, OneCallFormsAgreeWithEverySpelling) {
-    const test::TestTree t = test::build_test_tree(test::random_soup(5, 400));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(5, 400));
     ASSERT_TRUE(t.ok());
     const Prepared<DefaultVariant> p = prepare<DefaultVariant>(t.tree());
     ASSERT_TRUE(p.ok());
     const TriangleIntersector intersector{std::span<const Triangle>(t.triangles)};
-    for (const Ray& ray : test::mixed_rays(9, t.tree(), t.triangles, 300)) {
+    for (const Ray& ray : testkit::mixed_rays(9, t.tree(), t.triangles, 300)) {
         const Hit want = trace<DefaultVariant>(p.data, t.triangles, ray);
         TraversalStats stats;
-        EXPECT_TRUE(same_bits(trace(t.tree(), t.triangles, ray), want));
-        EXPECT_TRUE(same_bits(trace(t.tree(), t.triangles, ray, stats), want));
-        EXPECT_TRUE(same_bits(trace<DefaultVariant>(p.data, intersector, ray), want));
-        EXPECT_TRUE(same_bits(trace<DefaultVariant, Query::closest_hit>(p.data, t.triangles, ray, stats), want));
+        EXPECT_TRUE(same_hit(trace(t.tree(), t.triangles, ray), want));
+        EXPECT_TRUE(same_hit(trace(t.tree(), t.triangles, ray, stats), want));
+        EXPECT_TRUE(same_hit(trace<DefaultVariant>(p.data, intersector, ray), want));
+        EXPECT_TRUE(same_hit(trace<DefaultVariant, Query::closest_hit>(p.data, t.triangles, ray, stats), want));
         if (want.found()) {
             EXPECT_GE(stats.steps(), 2u) << "the observer saw the work of both calls";
         }
@@ -108,7 +108,7 @@ TEST(Api, OneCallFormsAgreeWithEverySpelling) {
 }
 
 TEST(Api, PrepareReportsMemoryAndShortfalls) {
-    const test::TestTree t = test::build_test_tree(test::box_scene(2, 20));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::box_scene(2, 20));
     ASSERT_TRUE(t.ok());
     const std::size_t bytes = aux_bytes<Ropes>(t.tree());
     ASSERT_GT(bytes, 0u);
@@ -119,15 +119,15 @@ TEST(Api, PrepareReportsMemoryAndShortfalls) {
     EXPECT_EQ(prepare<Ropes>(t.tree()).status, Status::arena_too_small) << "no memory given";
     const Prepared<Ropes> ropes = prepare<Ropes>(t.tree(), std::span(memory, bytes));
     ASSERT_TRUE(ropes.ok());
-    for (const Ray& ray : test::mixed_rays(4, t.tree(), t.triangles, 200))
-        EXPECT_TRUE(same_bits(trace<Ropes>(ropes.data, t.triangles, ray), trace(t.tree(), t.triangles, ray)))
-            << test::describe(ray);
+    for (const Ray& ray : testkit::mixed_rays(4, t.tree(), t.triangles, 200))
+        EXPECT_TRUE(same_hit(trace<Ropes>(ropes.data, t.triangles, ray), trace(t.tree(), t.triangles, ray)))
+            << testkit::describe(ray);
 }
 
 // A tree deeper than the default variant's stack, which build() never makes: the
 // preparation refuses it and the one-call form answers a miss instead of overflowing.
 TEST(Api, TooDeepATreeIsRefusedNotOverflowed) {
-    const test::TestTree t = test::build_test_tree(test::random_soup(6, 50));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(6, 50));
     ASSERT_TRUE(t.ok());
     TreeView deep = t.tree();
     deep.depth = kMaxTreeDepth + 1;
@@ -139,17 +139,17 @@ TEST(Api, TooDeepATreeIsRefusedNotOverflowed) {
 }
 
 TEST(Api, CheckRayNamesExactlyTheMalformedRays) {
-    for (const Ray& ray : test::malformed_rays()) EXPECT_EQ(check_ray(ray), Status::invalid_ray) << test::describe(ray);
-    test::Rng rng(3);
-    for (const Ray& ray : test::random_rays(rng, Box{{-1, -1, -1}, {1, 1, 1}}, 200))
-        EXPECT_EQ(check_ray(ray), Status::ok) << test::describe(ray);
+    for (const Ray& ray : testkit::malformed_rays()) EXPECT_EQ(check_ray(ray), Status::invalid_ray) << testkit::describe(ray);
+    testkit::Rng rng(3);
+    for (const Ray& ray : testkit::random_rays(rng, Box{{-1, -1, -1}, {1, 1, 1}}, 200))
+        EXPECT_EQ(check_ray(ray), Status::ok) << testkit::describe(ray);
     EXPECT_STREQ(status_name(Status::invalid_ray), "invalid ray");
 }
 
 // A user's own primitives: the intersector sees the ray the traversal traces, whatever
 // the caller does with its own copy.
 TEST(Api, UserIntersectorGetsTheTracedRay) {
-    const test::TestTree t = test::build_test_tree(test::random_soup(8, 100));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(8, 100));
     ASSERT_TRUE(t.ok());
     struct Witness {
         Ray* seen;

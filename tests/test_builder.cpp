@@ -13,7 +13,10 @@
 #include <vector>
 
 #include "kdtrav/kdtrav.hpp"
-#include "support/scenes.hpp"
+#include "mesh.hpp"  // support::bounds_of
+#include "testkit/describe.hpp"
+#include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
 
 #ifdef KDTRAV_TEST_HAVE_CGAL
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -24,8 +27,8 @@
 namespace kdtrav {
 namespace {
 
-using test::Scene;
-using test::TestTree;
+using testkit::NamedScene;
+using testkit::TestTree;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -67,14 +70,14 @@ void expect_reference_completeness(const std::vector<Triangle>& tris, const Tree
     std::vector<char> referenced(tris.size(), 0);
     int reported = 0;
     std::uint64_t missing = 0, implausible = 0;
-    for (const test::NodeCell& c : test::node_cells(tree)) {
+    for (const testkit::NodeCell& c : testkit::node_cells(tree)) {
         const Node& n = tree.nodes[c.index];
         if (!n.is_leaf()) continue;
         std::fill(referenced.begin(), referenced.end(), 0);
         for (std::uint32_t k = 0; k < n.reference_count(); ++k) {
             const std::uint32_t prim = tree.references[n.first_reference() + k];
             referenced[prim] = 1;
-            if (!test::bbox_touches(tris[prim], c.cell)) {
+            if (!testkit::bbox_touches(tris[prim], c.cell)) {
                 ++implausible;
                 if (reported++ < 5)
                     ADD_FAILURE() << name << ": leaf " << c.index << " references triangle " << prim
@@ -84,15 +87,14 @@ void expect_reference_completeness(const std::vector<Triangle>& tris, const Tree
         for (std::uint32_t prim = 0; prim < tris.size(); ++prim) {
             // A triangle whose bounding box misses the closed cell cannot touch it;
             // only the rest needs the exact test.
-            if (referenced[prim] || !test::bbox_touches(tris[prim], c.cell)) continue;
+            if (referenced[prim] || !testkit::bbox_touches(tris[prim], c.cell)) continue;
             if (exact_touches(tris[prim], c.cell)) {
                 ++missing;
                 if (reported++ < 5)
-                    ADD_FAILURE() << name << ": leaf " << c.index << " (depth " << c.depth << ", cell lo ("
-                                  << test::hex(c.cell.lo[0]) << ", " << test::hex(c.cell.lo[1]) << ", "
-                                  << test::hex(c.cell.lo[2]) << ") hi (" << test::hex(c.cell.hi[0]) << ", "
-                                  << test::hex(c.cell.hi[1]) << ", " << test::hex(c.cell.hi[2]) << ")) misses triangle "
-                                  << prim << " " << test::describe(tris[prim]) << ", which touches the closed cell";
+                    ADD_FAILURE() << name << ": leaf " << c.index << " (depth " << c.depth << ", cell lo "
+                                  << testkit::describe(c.cell.lo) << " hi " << testkit::describe(c.cell.hi)
+                                  << ") misses triangle " << prim << " " << testkit::describe(tris[prim])
+                                  << ", which touches the closed cell";
             }
         }
     }
@@ -120,7 +122,7 @@ void expect_valid_build(const std::vector<Triangle>& tris, const BuildResult& r,
     if (tris.empty()) {
         EXPECT_TRUE(tree.bounds.lo == Vec3{} && tree.bounds.hi == Vec3{}) << name;
     } else {
-        const Box b = test::bounds_of(tris);
+        const Box b = support::bounds_of(tris);
         EXPECT_TRUE(tree.bounds.lo == b.lo && tree.bounds.hi == b.hi) << name << ": bounds are not the scene box";
     }
     // The leaves' reference ranges add up to the reference array.
@@ -147,9 +149,9 @@ const char* const kConfigNames[] = {"default",   "deep",          "max_depth_3",
 
 TEST(Builder, StandardScenesGiveValidCompleteTrees) {
     const std::vector<BuildConfig> cs = configs();
-    for (const Scene& s : test::standard_scenes())
+    for (const NamedScene& s : testkit::standard_scenes())
         for (std::size_t i = 0; i < cs.size(); ++i) {
-            const TestTree t = test::build_test_tree(s.triangles, cs[i]);
+            const TestTree t = testkit::build_test_tree(s.triangles, cs[i]);
             expect_valid_build(t.triangles, t.result, cs[i], s.name + "/" + kConfigNames[i]);
         }
 }
@@ -159,21 +161,21 @@ TEST(Builder, MoreRandomScenesGiveValidCompleteTrees) {
         std::vector<Triangle> tris;
         switch (seed % 4) {
             case 0:
-                tris = test::random_soup(seed, 20 + seed % 7 * 30);
+                tris = testkit::random_soup(seed, 20 + seed % 7 * 30);
                 break;
             case 1:
-                tris = test::dyadic_grid_scene(seed, 40 + seed % 5 * 20, 2, 4);
+                tris = testkit::dyadic_grid_scene(seed, 40 + seed % 5 * 20, 2, 4);
                 break;
             case 2:
-                tris = test::box_scene(seed, 3 + seed % 6);
+                tris = testkit::box_scene(seed, 3 + seed % 6);
                 break;
             default:
-                tris = test::degenerate_scene(seed, 30 + seed % 3 * 25);
+                tris = testkit::degenerate_scene(seed, 30 + seed % 3 * 25);
                 break;
         }
         BuildConfig config;
         config.traversal_cost = (seed % 3 == 0) ? 2.0f : 15.0f;
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "seed " + std::to_string(seed));
     }
 }
@@ -216,9 +218,9 @@ TEST(Builder, PlanarTrianglesOnSplitPlanesAreReferencedOnBothSides) {
         tris.push_back({{x, 0, 0}, {x, 2, 0}, {x, 0, 2}});
         tris.push_back({{x, 2, 2}, {x, 0, 2}, {x, 2, 0}});
     }
-    for (const Triangle& t : test::box_scene(3, 10, 2)) tris.push_back(t);
+    for (const Triangle& t : testkit::box_scene(3, 10, 2)) tris.push_back(t);
     for (const BuildConfig& config : configs()) {
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "walls");
     }
 }
@@ -227,7 +229,7 @@ TEST(Builder, PlanarTrianglesOnSplitPlanesAreReferencedOnBothSides) {
 // Memory.
 
 TEST(Builder, RequiredBytesIsExactlyEnoughAtEveryAlignment) {
-    for (const Scene& s : test::standard_scenes())
+    for (const NamedScene& s : testkit::standard_scenes())
         for (const SplitMethod method : {SplitMethod::sweep, SplitMethod::binned}) {
             BuildConfig config;
             config.method = method;
@@ -258,7 +260,7 @@ TEST(Builder, RequiredBytesIsExactlyEnoughAtEveryAlignment) {
 }
 
 TEST(Builder, TooSmallArenaIsReportedWithTheBytesNeeded) {
-    for (const Scene& s : test::standard_scenes())
+    for (const NamedScene& s : testkit::standard_scenes())
         for (const SplitMethod method : {SplitMethod::sweep, SplitMethod::binned}) {
             BuildConfig config;
             config.method = method;
@@ -298,7 +300,7 @@ TEST(Builder, RequiredBytesGrowsWithTheReferenceBudget) {
 // Input validation.
 
 TEST(Builder, RejectsInvalidVerticesWithIndexAndReason) {
-    const std::vector<Triangle> good = test::random_soup(31, 12);
+    const std::vector<Triangle> good = testkit::random_soup(31, 12);
     const float too_large = std::nextafter(kMaxCoordinate, kInf);
     struct Bad {
         float value;
@@ -353,9 +355,9 @@ TEST(Builder, AcceptsCoordinatesUpToTheLimit) {
         {{0, 0, 0}, {sub, 0, 0}, {0, sub, sub}}, {{-sub, -sub, 0}, {0x1p-140f, 0, 0}, {0, 0x1p-140f, 0}},
         {{1, 1, 1}, {2, 1, 1}, {1, 2, 1}},
     };
-    for (const Triangle& t : test::scaled_to(test::random_soup(3, 40), m)) tris.push_back(t);
+    for (const Triangle& t : testkit::scaled_to(testkit::random_soup(3, 40), m)) tris.push_back(t);
     for (const BuildConfig& config : configs()) {
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "limits");
     }
 }
@@ -364,17 +366,17 @@ TEST(Builder, HugeAndTinyMagnitudes) {
     for (float magnitude : {1e30f, 1e-30f, 0x1p-120f, 1e20f, 1e-20f}) {
         for (std::uint32_t seed = 0; seed < 3; ++seed) {
             const std::vector<Triangle> base =
-                seed == 0 ? test::random_soup(40 + seed, 150)
-                          : (seed == 1 ? test::dyadic_grid_scene(40 + seed, 150) : test::box_scene(40 + seed, 10));
-            const std::vector<Triangle> tris = test::scaled_to(base, magnitude);
+                seed == 0 ? testkit::random_soup(40 + seed, 150)
+                          : (seed == 1 ? testkit::dyadic_grid_scene(40 + seed, 150) : testkit::box_scene(40 + seed, 10));
+            const std::vector<Triangle> tris = testkit::scaled_to(base, magnitude);
             const BuildConfig config;
-            const TestTree t = test::build_test_tree(tris, config);
+            const TestTree t = testkit::build_test_tree(tris, config);
             expect_valid_build(t.triangles, t.result, config,
-                               "magnitude " + test::hex(magnitude) + " seed " + std::to_string(seed));
+                               "magnitude " + testkit::hex(magnitude) + " seed " + std::to_string(seed));
             // The shape of the tree does not depend on a power-of-two scale, apart from
             // subnormal underflow.
             if (magnitude >= 1e-30f && seed == 1) {
-                const TestTree unscaled = test::build_test_tree(test::scaled_to(base, 1.0f), config);
+                const TestTree unscaled = testkit::build_test_tree(testkit::scaled_to(base, 1.0f), config);
                 ASSERT_TRUE(unscaled.ok());
                 EXPECT_EQ(unscaled.tree().nodes.size(), t.tree().nodes.size());
                 EXPECT_EQ(unscaled.tree().references.size(), t.tree().references.size());
@@ -388,7 +390,7 @@ TEST(Builder, HugeAndTinyMagnitudes) {
 
 TEST(Builder, ZeroTriangles) {
     const BuildConfig config;
-    const TestTree t = test::build_test_tree({}, config);
+    const TestTree t = testkit::build_test_tree({}, config);
     ASSERT_TRUE(t.ok());
     ASSERT_EQ(t.tree().nodes.size(), 1u);
     EXPECT_TRUE(t.tree().nodes[0].is_leaf());
@@ -411,7 +413,7 @@ TEST(Builder, OneTriangle) {
     };
     for (std::size_t i = 0; i < singles.size(); ++i)
         for (const BuildConfig& config : configs()) {
-            const TestTree t = test::build_test_tree({singles[i]}, config);
+            const TestTree t = testkit::build_test_tree({singles[i]}, config);
             expect_valid_build(t.triangles, t.result, config, "single " + std::to_string(i));
             ASSERT_TRUE(t.ok());
             EXPECT_GE(t.tree().references.size(), 1u);
@@ -420,12 +422,12 @@ TEST(Builder, OneTriangle) {
 
 TEST(Builder, DuplicatedTriangles) {
     std::vector<Triangle> tris(50, Triangle{{0, 0, 0}, {1, 0, 0}, {0, 1, 1}});
-    for (const Triangle& t : test::random_soup(8, 30)) {
+    for (const Triangle& t : testkit::random_soup(8, 30)) {
         tris.push_back(t);
         tris.push_back(t);
     }
     for (const BuildConfig& config : configs()) {
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "duplicates");
     }
 }
@@ -434,7 +436,7 @@ TEST(Builder, DuplicatedTriangles) {
 // Determinism, budgets, limits, reporting.
 
 TEST(Builder, IsDeterministic) {
-    for (const Scene& s : test::standard_scenes())
+    for (const NamedScene& s : testkit::standard_scenes())
         for (const SplitMethod method : {SplitMethod::sweep, SplitMethod::binned}) {
             BuildConfig config;
             config.method = method;
@@ -454,30 +456,30 @@ TEST(Builder, IsDeterministic) {
 
 TEST(Builder, ReferenceBudgetExhaustionStillGivesACompleteTree) {
     // Large, overlapping triangles: nearly every split duplicates references.
-    const std::vector<Triangle> tris = test::random_soup(77, 300, 2.0f, 6.0f);
+    const std::vector<Triangle> tris = testkit::random_soup(77, 300, 2.0f, 6.0f);
     bool exhausted = false;
     for (float budget : {1.0f, 1.05f, 1.5f}) {
         BuildConfig config;
         config.reference_budget = budget;
         config.traversal_cost = 2.0f;
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "budget " + std::to_string(budget));
         exhausted |= t.result.budget_exhausted;
     }
     EXPECT_TRUE(exhausted) << "the scene no longer exhausts the budget: pick a harder one";
     // A generous budget on a scene of small disjoint triangles is not exhausted.
-    const TestTree easy = test::build_test_tree(test::random_soup(78, 50, 50.0f, 0.1f));
+    const TestTree easy = testkit::build_test_tree(testkit::random_soup(78, 50, 50.0f, 0.1f));
     ASSERT_TRUE(easy.ok());
     EXPECT_FALSE(easy.result.budget_exhausted);
 }
 
 TEST(Builder, RespectsMaxDepth) {
-    const std::vector<Triangle> tris = test::random_soup(90, 400);
+    const std::vector<Triangle> tris = testkit::random_soup(90, 400);
     for (std::uint32_t max_depth : {1u, 2u, 5u, 9u, 64u, 65u, 1000u}) {
         BuildConfig config;
         config.max_depth = max_depth;
         config.traversal_cost = 1.0f;
-        const TestTree t = test::build_test_tree(tris, config);
+        const TestTree t = testkit::build_test_tree(tris, config);
         expect_valid_build(t.triangles, t.result, config, "max_depth " + std::to_string(max_depth));
         EXPECT_LE(t.tree().depth, std::min(max_depth, kMaxTreeDepth));
     }
@@ -498,7 +500,7 @@ TEST(Builder, ProgressIsMonotonicAndEndsAtOne) {
     BuildConfig config;
     config.progress = &ProgressLog::record;
     config.progress_context = &log;
-    const TestTree t = test::build_test_tree(test::random_soup(91, 500), config);
+    const TestTree t = testkit::build_test_tree(testkit::random_soup(91, 500), config);
     ASSERT_TRUE(t.ok());
     ASSERT_FALSE(log.fractions.empty());
     EXPECT_EQ(log.fractions.back(), 1.0f);

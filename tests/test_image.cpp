@@ -3,7 +3,6 @@
 // un-filter written from the spec), then compared with the pixels; compression of flat
 // and of incompressible images.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <cstdint>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include "image.hpp"
+#include "testkit/scratch_dir.hpp"
 
 namespace kdtrav::support {
 namespace {
@@ -165,15 +165,7 @@ Image shaded(int w, int h) {
     return image;
 }
 
-class PngFile : public ::testing::Test {
-protected:
-    fs::path dir;
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("kdtrav_test_image_" + std::to_string(getpid()));
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-};
+class PngFile : public testkit::ScratchDirTest {};
 
 TEST(Image, SetWritesRgbAndIgnoresOutOfRange) {
     Image image(3, 2);

@@ -4,18 +4,17 @@
 // a no-crash sweep over truncated and mutated inputs, and real exporters' files from
 // Debian's assimp-testmodels when it is installed.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 
 #include "mesh.hpp"
+#include "testkit/scratch_dir.hpp"
 
 namespace kdtrav::support {
 namespace {
@@ -24,19 +23,12 @@ namespace fs = std::filesystem;
 
 // ------------------------------------------------------------------ helpers
 
-class MeshFile : public ::testing::Test {
+class MeshFile : public testkit::ScratchDirTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("kdtrav_test_mesh_io_" + std::to_string(getpid()));
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-
+    // Writes the file `name` in the scratch directory; its path.
     std::string write(const std::string& name, const std::string& bytes) const {
-        const std::string path = (dir / name).string();
-        std::ofstream(path, std::ios::binary) << bytes;
-        return path;
+        testkit::write_file(path(name), bytes);
+        return path(name).string();
     }
 };
 

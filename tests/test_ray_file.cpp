@@ -1,40 +1,28 @@
 // Ray and hit files: exact round trips (every bit, including -0, inf and NaN payloads),
 // the little-endian packed layout, and the error messages.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 
 #include "ray_file.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/scratch_dir.hpp"
 
 namespace kdtrav::support {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
+using testkit::bits;
 
-class RayFile : public ::testing::Test {
+class RayFile : public testkit::ScratchDirTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("kdtrav_test_ray_file_" + std::to_string(getpid()));
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-
-    std::string path(const char* name) const { return (dir / name).string(); }
-    static std::string contents(const std::string& p) {
-        std::ifstream in(p, std::ios::binary);
-        return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    }
-    static void put(const std::string& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+    // A file in the scratch directory, named as the readers' messages name it.
+    std::string file(const char* name) const { return path(name).string(); }
 };
 
 std::vector<Ray> sample_rays() {
@@ -58,10 +46,10 @@ void expect_same_bits(const Ray& a, const Ray& b) {
 TEST_F(RayFile, RaysRoundTripBitExactly) {
     const auto rays = sample_rays();
     std::string error;
-    ASSERT_TRUE(write_rays(path("r.bin"), rays, error)) << error;
-    EXPECT_EQ(fs::file_size(path("r.bin")), rays.size() * 32);
+    ASSERT_TRUE(write_rays(file("r.bin"), rays, error)) << error;
+    EXPECT_EQ(fs::file_size(file("r.bin")), rays.size() * 32);
     std::vector<Ray> back{Ray{}};  // replaced, not appended to
-    ASSERT_TRUE(read_rays(path("r.bin"), back, error)) << error;
+    ASSERT_TRUE(read_rays(file("r.bin"), back, error)) << error;
     ASSERT_EQ(back.size(), rays.size());
     for (std::size_t i = 0; i < rays.size(); ++i) expect_same_bits(back[i], rays[i]);
 }
@@ -69,8 +57,8 @@ TEST_F(RayFile, RaysRoundTripBitExactly) {
 // ox oy oz dx dy dz tmin tmax, each a little-endian float32.
 TEST_F(RayFile, RayLayoutIsPackedLittleEndian) {
     std::string error;
-    ASSERT_TRUE(write_rays(path("r.bin"), {Ray{{1.0f, 2.0f, -2.0f}, {0.5f, 0.0f, -0.0f}, 0.0f, 3.0f}}, error));
-    EXPECT_EQ(contents(path("r.bin")), std::string("\x00\x00\x80\x3F"
+    ASSERT_TRUE(write_rays(file("r.bin"), {Ray{{1.0f, 2.0f, -2.0f}, {0.5f, 0.0f, -0.0f}, 0.0f, 3.0f}}, error));
+    EXPECT_EQ(testkit::read_file(file("r.bin")), std::string("\x00\x00\x80\x3F"
                                                    "\x00\x00\x00\x40"
                                                    "\x00\x00\x00\xC0"
                                                    "\x00\x00\x00\x3F"
@@ -91,14 +79,14 @@ TEST_F(RayFile, HitsRoundTripAndLayout) {
     hits[2].t = 2.0f;
     hits[2].prim = 0x01020304u;
     std::string error;
-    ASSERT_TRUE(write_hits(path("h.bin"), hits, error)) << error;
-    const std::string bytes = contents(path("h.bin"));
+    ASSERT_TRUE(write_hits(file("h.bin"), hits, error)) << error;
+    const std::string bytes = testkit::read_file(file("h.bin"));
     ASSERT_EQ(bytes.size(), 24u);
     EXPECT_EQ(bytes.substr(0, 8), std::string("\x00\x00\xC0\x3F\x07\x00\x00\x00", 8));
     EXPECT_EQ(bytes.substr(8, 8), std::string("\x00\x00\x80\x7F\xFF\xFF\xFF\xFF", 8));
     EXPECT_EQ(bytes.substr(16, 8), std::string("\x00\x00\x00\x40\x04\x03\x02\x01", 8));
     std::vector<Hit> back;
-    ASSERT_TRUE(read_hits(path("h.bin"), back, error)) << error;
+    ASSERT_TRUE(read_hits(file("h.bin"), back, error)) << error;
     ASSERT_EQ(back.size(), 3u);
     for (std::size_t i = 0; i < 3; ++i) {
         EXPECT_EQ(bits(back[i].t), bits(hits[i].t));
@@ -111,35 +99,35 @@ TEST_F(RayFile, HitsRoundTripAndLayout) {
 
 TEST_F(RayFile, EmptyFilesAreEmptyBatches) {
     std::string error;
-    ASSERT_TRUE(write_rays(path("r.bin"), {}, error)) << error;
-    ASSERT_TRUE(write_hits(path("h.bin"), {}, error)) << error;
+    ASSERT_TRUE(write_rays(file("r.bin"), {}, error)) << error;
+    ASSERT_TRUE(write_hits(file("h.bin"), {}, error)) << error;
     std::vector<Ray> rays(2);
     std::vector<Hit> hits(2);
-    ASSERT_TRUE(read_rays(path("r.bin"), rays, error)) << error;
-    ASSERT_TRUE(read_hits(path("h.bin"), hits, error)) << error;
+    ASSERT_TRUE(read_rays(file("r.bin"), rays, error)) << error;
+    ASSERT_TRUE(read_hits(file("h.bin"), hits, error)) << error;
     EXPECT_TRUE(rays.empty());
     EXPECT_TRUE(hits.empty());
 }
 
 TEST_F(RayFile, SizeNotAMultipleOfTheRecord) {
-    put(path("r.bin"), std::string(33, '\0'));
+    testkit::write_file(file("r.bin"), std::string(33, '\0'));
     std::vector<Ray> rays;
     std::string error;
-    EXPECT_FALSE(read_rays(path("r.bin"), rays, error));
-    EXPECT_EQ(error, path("r.bin") + ": size 33 is not a multiple of 32 bytes");
+    EXPECT_FALSE(read_rays(file("r.bin"), rays, error));
+    EXPECT_EQ(error, file("r.bin") + ": size 33 is not a multiple of 32 bytes");
     std::vector<Hit> hits;
-    EXPECT_FALSE(read_hits(path("r.bin"), hits, error));
-    EXPECT_EQ(error, path("r.bin") + ": size 33 is not a multiple of 8 bytes");
+    EXPECT_FALSE(read_hits(file("r.bin"), hits, error));
+    EXPECT_EQ(error, file("r.bin") + ": size 33 is not a multiple of 8 bytes");
 }
 
 TEST_F(RayFile, CannotOpen) {
     std::vector<Ray> rays;
     std::vector<Hit> hits;
     std::string error;
-    EXPECT_FALSE(read_rays(path("absent.bin"), rays, error));
-    EXPECT_EQ(error, path("absent.bin") + ": cannot open: No such file or directory");
-    EXPECT_FALSE(read_hits(path("absent.bin"), hits, error));
-    EXPECT_EQ(error, path("absent.bin") + ": cannot open: No such file or directory");
+    EXPECT_FALSE(read_rays(file("absent.bin"), rays, error));
+    EXPECT_EQ(error, file("absent.bin") + ": cannot open: No such file or directory");
+    EXPECT_FALSE(read_hits(file("absent.bin"), hits, error));
+    EXPECT_EQ(error, file("absent.bin") + ": cannot open: No such file or directory");
     const std::string nested = (dir / "no_dir" / "x.bin").string();
     EXPECT_FALSE(write_rays(nested, sample_rays(), error));
     EXPECT_EQ(error, nested + ": cannot open for writing: No such file or directory");

@@ -4,7 +4,6 @@
 // KDTRAV_TOOL environment variable, or next to the tests directory of the build.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,17 +11,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "testkit/scratch_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using kdtrav::testkit::read_file;
+using kdtrav::testkit::write_file;
 
 std::string tool_path() {
     if (const char* env = std::getenv("KDTRAV_TOOL")) return env;
@@ -33,16 +34,6 @@ std::string tool_path() {
 #endif
 }
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void write_file(const fs::path& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out << bytes;
-}
-
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 struct ToolRun {
@@ -50,23 +41,13 @@ struct ToolRun {
     std::string out, err;
 };
 
-// A scratch directory per test, removed afterwards.
-class ToolTest : public testing::Test {
+// Each test runs the tool in a scratch directory of its own.
+class ToolTest : public kdtrav::testkit::ScratchDirTest {
 protected:
-    void SetUp() override {
-        const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("kdtrav_test_tool_" + std::to_string(getpid()) + "_" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    fs::path path(const std::string& name) const { return dir_ / name; }
-
     // Runs `kdtrav ARGS` in the scratch directory (args are already shell-quoted).
     ToolRun run(const std::string& args) const {
         const fs::path out = path("stdout.txt"), err = path("stderr.txt");
-        const std::string command = "cd " + quoted(dir_.string()) + " && " + quoted(tool_path()) + " " + args + " >" +
+        const std::string command = "cd " + quoted(dir.string()) + " && " + quoted(tool_path()) + " " + args + " >" +
                                     quoted(out.string()) + " 2>" + quoted(err.string());
         const int raw = std::system(command.c_str());
         ToolRun r;
@@ -132,8 +113,6 @@ protected:
             if (!line.empty()) names.push_back(line);
         return names;
     }
-
-    fs::path dir_;
 };
 
 struct HitRecord {

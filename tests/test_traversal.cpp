@@ -9,7 +9,6 @@
 // outside the segment), and each one must be investigated, not absorbed.
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -20,12 +19,16 @@
 #include <utility>
 #include <vector>
 
-#include "kdtrav/detail/stacks.hpp"
-#include "kdtrav/detail/stack_preparation.hpp"
 #include "kdtrav/kdtrav.hpp"
+#include "mesh.hpp"   // support::bounds_of
 #include "scene.hpp"  // support::PreparedVariant
-#include "support/scenes.hpp"
-#include "support/variant_types.hpp"
+#include "testkit/broken_variants.hpp"
+#include "testkit/describe.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
+#include "testkit/variant_types.hpp"
 
 namespace kdtrav {
 
@@ -33,28 +36,16 @@ using namespace kdtrav::detail;
 namespace {
 
 using support::PreparedVariant;
-using test::HandNode;
+using testkit::brute_force;
+using testkit::describe;
+using testkit::HandNode;
+using testkit::hex;
+using testkit::same_bits;
+using testkit::same_hit;
+using testkit::bits;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t kRaysPerScene = 3000;
-
-std::uint32_t bits(float x) { return std::bit_cast<std::uint32_t>(x); }
-
-bool same_hit(const Hit& a, const Hit& b) {
-    return a.prim == b.prim && bits(a.t) == bits(b.t) &&
-           (a.prim == kNoHit || (bits(a.u) == bits(b.u) && bits(a.v) == bits(b.v)));
-}
-
-std::string describe(const Hit& h) {
-    if (!h.found()) return "miss (t=" + test::hex(h.t) + ")";
-    return "prim " + std::to_string(h.prim) + " t=" + test::hex(h.t) + " u=" + test::hex(h.u) + " v=" + test::hex(h.v);
-}
-
-Hit brute_force(std::span<const Triangle> tris, const Ray& ray) {
-    const BruteForce::Data data{static_cast<std::uint32_t>(tris.size())};
-    NullObserver observer;
-    return kdtrav::trace<BruteForce, Query::closest_hit>(data, tris, ray, observer);
-}
 
 // A tree to test on, with its rays and the brute-force answers. The owner keeps the
 // triangles and the memory the view points into.
@@ -77,9 +68,9 @@ Case make_case(std::string name, std::shared_ptr<const void> owner, std::span<co
 
 Case built_case(const std::string& name, std::vector<Triangle> tris, const BuildConfig& config, std::uint32_t seed,
                 std::size_t ray_count) {
-    auto t = std::make_shared<test::TestTree>(test::build_test_tree(std::move(tris), config));
+    auto t = std::make_shared<testkit::TestTree>(testkit::build_test_tree(std::move(tris), config));
     EXPECT_TRUE(t->ok()) << name;
-    std::vector<Ray> rays = test::mixed_rays(seed, t->tree(), t->triangles, ray_count);
+    std::vector<Ray> rays = testkit::mixed_rays(seed, t->tree(), t->triangles, ray_count);
     const TreeView view = t->tree();
     const std::span<const Triangle> span = t->triangles;
     return make_case(name, t, span, view, std::move(rays));
@@ -91,7 +82,7 @@ const std::vector<Case>& standard_cases() {
     static const std::vector<Case> cases = [] {
         std::vector<Case> out;
         std::uint32_t seed = 1000;
-        for (test::Scene& s : test::standard_scenes()) {
+        for (testkit::NamedScene& s : testkit::standard_scenes()) {
             const bool deep = s.name.rfind("dyadic", 0) == 0 || s.name == "boxes_25" || s.name == "coplanar_stack" ||
                               s.name == "flat_z0" || s.name == "degenerate";
             if (deep) {
@@ -113,7 +104,7 @@ const std::vector<Case>& standard_cases() {
     return cases;
 }
 
-// Hand-built trees (test::make_hand_tree references every triangle whose bounding box
+// Hand-built trees (testkit::make_hand_tree references every triangle whose bounding box
 // touches a leaf's closed cell). The scene lives in [0, 4]^3; the interesting planes
 // are x = 2 (a flat cell [2, 2] is made there twice over) and the scene box faces.
 std::vector<Triangle> hand_scene() {
@@ -131,7 +122,7 @@ std::vector<Triangle> hand_scene() {
         {{1, 2, 2}, {3, 2, 2}, {2, 2, 1}},                 // in the plane y = 2
         {{2, 2, 2}, {2, 2, 2}, {2, 2, 2}},                 // a point on x = 2
     };
-    for (const Triangle& x : test::dyadic_grid_scene(55, 40, 2, 2))
+    for (const Triangle& x : testkit::dyadic_grid_scene(55, 40, 2, 2))
         t.push_back({x.v0 + Vec3{2, 2, 2}, x.v1 + Vec3{2, 2, 2}, x.v2 + Vec3{2, 2, 2}});
     return t;
 }
@@ -173,9 +164,9 @@ std::vector<HandShape> hand_shapes() {
 
 // Rays for the hand-built trees: random ones, and many running inside the flat cells
 // and the special planes, along axes and not.
-std::vector<Ray> hand_rays(const test::HandTree& t, std::uint32_t seed) {
-    test::Rng rng(seed);
-    std::vector<Ray> rays = test::mixed_rays(seed, t.view, t.triangles, 1500);
+std::vector<Ray> hand_rays(const testkit::HandTree& t, std::uint32_t seed) {
+    testkit::Rng rng(seed);
+    std::vector<Ray> rays = testkit::mixed_rays(seed, t.view, t.triangles, 1500);
     const float planes[] = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f};
     for (int i = 0; i < 1500; ++i) {
         Ray r;
@@ -203,8 +194,8 @@ const std::vector<Case>& hand_cases() {
         std::uint32_t seed = 5000;
         for (const HandShape& shape : hand_shapes()) {
             std::vector<Triangle> tris = hand_scene();
-            const Box bounds = test::bounds_of(tris);
-            auto t = std::make_shared<test::HandTree>(test::make_hand_tree(std::move(tris), bounds, shape.preorder));
+            const Box bounds = support::bounds_of(tris);
+            auto t = std::make_shared<testkit::HandTree>(testkit::make_hand_tree(std::move(tris), bounds, shape.preorder));
             std::vector<Ray> rays = hand_rays(*t, seed++);
             const TreeView view = t->view;
             const std::span<const Triangle> span = t->triangles;
@@ -238,7 +229,7 @@ Disagreements find_disagreements(const Case& c, std::size_t max_messages = 8) {
         ++counter;
         if (d.messages.size() < max_messages)
             d.messages.push_back(std::string(V::name) + " on " + c.name + ", ray " + std::to_string(i) + ": " + what +
-                                 "\n  ray: " + test::describe(c.rays[i]));
+                                 "\n  ray: " + describe(c.rays[i]));
     };
     for (std::size_t i = 0; i < c.rays.size(); ++i) {
         const Ray& ray = c.rays[i];
@@ -256,14 +247,11 @@ Disagreements find_disagreements(const Case& c, std::size_t max_messages = 8) {
             report(d.mismatches, i, "any hit " + describe(any) + ", brute force closest " + describe(expected));
         } else if (any.found()) {
             // A real hit of that primitive inside [tmin, tmax], with its own t and barycentrics.
-            bool real = any.prim < c.triangles.size();
-            if (real) {
-                const TriangleHit h = intersect(TrianglePrecomputed(ray), c.triangles[any.prim], ray.tmin, ray.tmax);
-                real = h.hit && bits(h.t) == bits(any.t) && bits(h.u) == bits(any.u) && bits(h.v) == bits(any.v);
-            }
+            const bool real =
+                any.prim < c.triangles.size() && same_hit(testkit::triangle_hit(c.triangles, any.prim, ray), any);
             if (!real) report(d.mismatches, i, "any hit " + describe(any) + " is not a hit of that primitive");
-        } else if (bits(any.t) != bits(ray.tmax)) {
-            report(d.mismatches, i, "any-hit miss with t " + test::hex(any.t) + " instead of tmax");
+        } else if (!same_bits(any.t, ray.tmax)) {
+            report(d.mismatches, i, "any-hit miss with t " + hex(any.t) + " instead of tmax");
         }
 
         for (const TraversalStats* s : {&closest_stats, &any_stats}) {
@@ -294,7 +282,7 @@ void expect_agreement(const Case& c) {
 
 template <class V>
 class Traversal : public ::testing::Test {};
-TYPED_TEST_SUITE(Traversal, test::GTestTypes<Variants>::type, test::VariantTestName);
+TYPED_TEST_SUITE(Traversal, testkit::GTestTypes<Variants>::type, testkit::VariantTestName);
 
 TYPED_TEST(Traversal, AgreesWithBruteForceOnStandardScenes) {
     for (const Case& c : standard_cases()) expect_agreement<TypeParam>(c);
@@ -306,17 +294,17 @@ TYPED_TEST(Traversal, AgreesWithBruteForceOnHandBuiltTreesWithFlatCells) {
 
 TYPED_TEST(Traversal, MalformedRaysMiss) {
     using V = TypeParam;
-    const Case soup = built_case("soup", test::random_soup(4, 250), BuildConfig{}, 1, 10);
+    const Case soup = built_case("soup", testkit::random_soup(4, 250), BuildConfig{}, 1, 10);
     for (const Case* c : {&soup, &hand_cases()[0]}) {
         PreparedVariant<V> prepared(c->tree);
         ASSERT_EQ(prepared.status, Status::ok);
-        for (const Ray& ray : test::malformed_rays()) {
-            ASSERT_FALSE(is_well_formed(ray)) << test::describe(ray);
+        for (const Ray& ray : testkit::malformed_rays()) {
+            ASSERT_FALSE(is_well_formed(ray)) << describe(ray);
             for (int query = 0; query < 2; ++query) {
                 TraversalStats stats;
                 const Hit h = query == 0 ? kdtrav::trace<V, Query::closest_hit>(prepared.data, c->triangles, ray, stats)
                                          : kdtrav::trace<V, Query::any_hit>(prepared.data, c->triangles, ray, stats);
-                EXPECT_EQ(h.prim, kNoHit) << V::name << " query " << query << ": " << test::describe(ray);
+                EXPECT_EQ(h.prim, kNoHit) << V::name << " query " << query << ": " << describe(ray);
                 EXPECT_EQ(bits(h.t), bits(ray.tmax)) << V::name << ": a miss reports tmax";
                 EXPECT_LE(stats.steps(), V::max_steps(prepared.data));
             }
@@ -326,18 +314,18 @@ TYPED_TEST(Traversal, MalformedRaysMiss) {
 
 TYPED_TEST(Traversal, EmptySceneAlwaysMisses) {
     using V = TypeParam;
-    const test::TestTree t = test::build_test_tree({});
+    const testkit::TestTree t = testkit::build_test_tree({});
     ASSERT_TRUE(t.ok());
     PreparedVariant<V> prepared(t.tree());
     ASSERT_EQ(prepared.status, Status::ok);
-    test::Rng rng(3);
-    std::vector<Ray> rays = test::random_rays(rng, Box{{-1, -1, -1}, {1, 1, 1}}, 200);
+    testkit::Rng rng(3);
+    std::vector<Ray> rays = testkit::random_rays(rng, Box{{-1, -1, -1}, {1, 1, 1}}, 200);
     rays.push_back({{0, 0, 0}, {1, 0, 0}, 0.0f, kInf});  // through the point the empty tree's box is
     rays.push_back({{0, 0, 0}, {-0.0f, 0.0f, 1.0f}, 0.0f, 0.0f});
     for (const Ray& ray : rays) {
         NullObserver observer;
         const Hit h = kdtrav::trace<V, Query::closest_hit>(prepared.data, t.triangles, ray, observer);
-        EXPECT_FALSE(h.found()) << V::name << ": " << test::describe(ray);
+        EXPECT_FALSE(h.found()) << V::name << ": " << describe(ray);
         EXPECT_EQ(bits(h.t), bits(ray.tmax));
     }
 }
@@ -345,12 +333,12 @@ TYPED_TEST(Traversal, EmptySceneAlwaysMisses) {
 // Rays with a single parameter: tmin == tmax, at and beside exact hits.
 TYPED_TEST(Traversal, DegenerateIntervalsAgreeWithBruteForce) {
     using V = TypeParam;
-    std::vector<Triangle> tris = test::dyadic_grid_scene(61, 100, 2, 4);
-    auto t = std::make_shared<test::TestTree>(test::build_test_tree(tris));
+    std::vector<Triangle> tris = testkit::dyadic_grid_scene(61, 100, 2, 4);
+    auto t = std::make_shared<testkit::TestTree>(testkit::build_test_tree(tris));
     ASSERT_TRUE(t->ok());
-    test::Rng rng(62);
+    testkit::Rng rng(62);
     std::vector<Ray> rays;
-    for (const Ray& r : test::vertex_rays(rng, t->tree().bounds, t->triangles, 1500)) {
+    for (const Ray& r : testkit::vertex_rays(rng, t->tree().bounds, t->triangles, 1500)) {
         const Hit h = brute_force(t->triangles, r);
         if (!h.found()) continue;
         for (int k = -1; k <= 1; ++k) {
@@ -372,10 +360,10 @@ TYPED_TEST(Traversal, DegenerateIntervalsAgreeWithBruteForce) {
 // W (docs/contract.md): a ray from inside a closed mesh never misses it.
 
 Case sphere_case(const std::string& name, int n, float radius, Vec3 center, std::uint32_t seed) {
-    std::vector<Triangle> mesh = test::closed_sphere(n, radius, center);
-    auto t = std::make_shared<test::TestTree>(test::build_test_tree(std::move(mesh)));
+    std::vector<Triangle> mesh = testkit::closed_sphere(n, radius, center);
+    auto t = std::make_shared<testkit::TestTree>(testkit::build_test_tree(std::move(mesh)));
     EXPECT_TRUE(t->ok()) << name;
-    test::Rng rng(seed);
+    testkit::Rng rng(seed);
     std::vector<Ray> rays;
     const float inner = 0.4f * radius;
     for (int i = 0; i < 800; ++i) {
@@ -408,7 +396,7 @@ Case sphere_case(const std::string& name, int n, float radius, Vec3 center, std:
 template <class V>
 void expect_watertight(float radius, Vec3 center) {
     for (int n : {2, 4, 7}) {
-        const Case c = sphere_case("sphere n=" + std::to_string(n) + " r=" + test::hex(radius), n, radius, center,
+        const Case c = sphere_case("sphere n=" + std::to_string(n) + " r=" + hex(radius), n, radius, center,
                                    static_cast<std::uint32_t>(n));
         std::uint64_t escapes = 0;
         for (std::size_t i = 0; i < c.rays.size(); ++i) {
@@ -417,7 +405,7 @@ void expect_watertight(float radius, Vec3 center) {
             const bool hit = c.expected[i].found() && std::isfinite(c.expected[i].t);
             if (!hit && escapes++ < 3)
                 ADD_FAILURE() << c.name
-                              << ": brute force lets a ray escape the closed mesh: " << test::describe(c.rays[i])
+                              << ": brute force lets a ray escape the closed mesh: " << describe(c.rays[i])
                               << " -> " << describe(c.expected[i]);
         }
         EXPECT_EQ(escapes, 0u) << c.name;
@@ -455,7 +443,7 @@ TYPED_TEST(Traversal, Regression_WatertightAtExtremeScales) {
 TYPED_TEST(Traversal, HitBeyondFloatMaxIsAMiss) {
     using V = TypeParam;
     const float z = 0x1p100f, s = 0x1p99f;
-    const test::TestTree t = test::build_test_tree(
+    const testkit::TestTree t = testkit::build_test_tree(
         {Triangle{{-s, -s, z}, {s, -s, z}, {s, s, z}}, Triangle{{-s, -s, z}, {s, s, z}, {-s, s, z}}});
     ASSERT_TRUE(t.ok());
     PreparedVariant<V> prepared(t.tree());
@@ -467,7 +455,7 @@ TYPED_TEST(Traversal, HitBeyondFloatMaxIsAMiss) {
             NullObserver observer;
             const Hit h = query == 0 ? kdtrav::trace<V, Query::closest_hit>(prepared.data, t.triangles, ray, observer)
                                      : kdtrav::trace<V, Query::any_hit>(prepared.data, t.triangles, ray, observer);
-            EXPECT_EQ(h.found(), reportable) << V::name << " query " << query << ": " << test::describe(ray);
+            EXPECT_EQ(h.found(), reportable) << V::name << " query " << query << ": " << describe(ray);
             EXPECT_EQ(bits(h.t), bits(reportable ? 0x1p127f : kInf)) << V::name << " query " << query;
         }
     }
@@ -492,7 +480,7 @@ TEST(TriangleTest, Regression_NoHitAtInfinityFromASubnormalDeterminant) {
         const TriangleHit h = intersect(TrianglePrecomputed(ray), kFaceAtZero, ray.tmin, ray.tmax);
         // The ray is parallel to the triangle's plane and off it: no hit. (Any reported
         // hit must at least have a finite t and barycentrics.)
-        EXPECT_FALSE(h.hit) << "t=" << test::hex(h.t) << " u=" << test::hex(h.u) << " v=" << test::hex(h.v);
+        EXPECT_FALSE(h.hit) << "t=" << hex(h.t) << " u=" << hex(h.u) << " v=" << hex(h.v);
         if (h.hit) {
             EXPECT_TRUE(std::isfinite(h.t));
             EXPECT_TRUE(std::isfinite(h.u) && std::isfinite(h.v));
@@ -501,7 +489,7 @@ TEST(TriangleTest, Regression_NoHitAtInfinityFromASubnormalDeterminant) {
 }
 
 TYPED_TEST(Traversal, Regression_ParallelRayAtSubnormalDistanceFromAFace) {
-    auto t = std::make_shared<test::TestTree>(test::build_test_tree(test::box_scene(6, 25)));
+    auto t = std::make_shared<testkit::TestTree>(testkit::build_test_tree(testkit::box_scene(6, 25)));
     ASSERT_TRUE(t->ok());
     std::vector<Ray> rays{kParallelAtSubnormalDistance};
     rays.push_back(kParallelAtSubnormalDistance);
@@ -520,8 +508,8 @@ TEST(TriangleTest, Regression_HitDistanceOverflowsAt2To43) {
     const Ray ray{{0, 0, 0}, {1.0f, 0.1f, 0.05f}, 0.0f, kInf};
     const TriangleHit h = intersect(TrianglePrecomputed(ray), wall, ray.tmin, ray.tmax);
     ASSERT_TRUE(h.hit);
-    EXPECT_TRUE(std::isfinite(h.t)) << test::hex(h.t);
-    EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << test::hex(h.t);
+    EXPECT_TRUE(std::isfinite(h.t)) << hex(h.t);
+    EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << hex(h.t);
 }
 
 TEST(TriangleTest, Regression_HitDistanceUnderflowsAt1e_19) {
@@ -532,7 +520,7 @@ TEST(TriangleTest, Regression_HitDistanceUnderflowsAt1e_19) {
     const Ray ray{{0, 0, 0}, {1.0f, 0.1f, 0.05f}, 1e-20f, kInf};
     const TriangleHit h = intersect(TrianglePrecomputed(ray), wall, ray.tmin, ray.tmax);
     ASSERT_TRUE(h.hit);
-    EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << test::hex(h.t);
+    EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << hex(h.t);
 }
 
 // ---------------------------------------------------------------------------------
@@ -572,8 +560,8 @@ TYPED_TEST(Traversal, NamedHazardRays) {
     using V = TypeParam;
     for (const HandShape& shape : hand_shapes()) {
         std::vector<Triangle> tris = hand_scene();
-        const Box bounds = test::bounds_of(tris);
-        auto t = std::make_shared<test::HandTree>(test::make_hand_tree(std::move(tris), bounds, shape.preorder));
+        const Box bounds = support::bounds_of(tris);
+        auto t = std::make_shared<testkit::HandTree>(testkit::make_hand_tree(std::move(tris), bounds, shape.preorder));
         for (const NamedRay& named : kHazardRays) {
             const TreeView view = t->view;
             const std::span<const Triangle> span = t->triangles;
@@ -612,7 +600,7 @@ TEST(TraversalGenerators, ProduceTheAdvertisedCoincidences) {
                 }
             on_split += on;
             in_split += in;
-            ASSERT_TRUE(is_well_formed(r)) << k.name << " ray " << i << ": " << test::describe(r);
+            ASSERT_TRUE(is_well_formed(r)) << k.name << " ray " << i << ": " << describe(r);
         }
     }
     EXPECT_GT(zero, total / 20);
@@ -629,126 +617,9 @@ TEST(TraversalGenerators, ProduceTheAdvertisedCoincidences) {
 }
 
 // ---------------------------------------------------------------------------------
-// Teeth (docs/verification.md): deliberately broken variants must be caught by the
-// suites above. Each is recursive-direction with one classic mistake.
-
-struct CorrectCrossing {
-    static SplitCrossing cross(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0, float t1) {
-        return cross_split(pre, node, index, t0, t1);
-    }
-    static bool stop_after_leaf(const Hit&, float) { return false; }
-};
-
-// Split distances used as computed, with no error interval.
-struct UnwidenedSplit : CorrectCrossing {
-    static constexpr const char* name = "broken-unwidened-split";
-    static SplitCrossing cross(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0, float t1) {
-        const float t = pre.distance_to_plane(node.axis(), node.split());
-        const bool negative = pre.dir_negative[node.axis()];
-        const std::uint32_t left = index + 1, right = node.right_child();
-        SplitCrossing c{negative ? right : left, negative ? left : right, !(t0 > t), !(t > t1), t1, t0};
-        if (t < t1) c.near_t1 = t;
-        if (t > t0) c.far_t0 = t;
-        return c;
-    }
-};
-
-// The textbook cull "plane at or behind the origin: near child only", which loses the
-// far child when the origin lies on the plane.
-struct BehindOriginNearOnly : CorrectCrossing {
-    static constexpr const char* name = "broken-behind-origin-near-only";
-    static SplitCrossing cross(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0, float t1) {
-        SplitCrossing c = cross_split(pre, node, index, t0, t1);
-        if (pre.distance_to_plane(node.axis(), node.split()) <= 0.0f) {
-            c.visit_near = true;
-            c.visit_far = false;
-            c.near_t1 = t1;
-        }
-        return c;
-    }
-};
-
-// A -0 direction component treated like +0 when choosing the near child (as `d < 0`
-// would): the ray, which never leaves its side of the plane, is sent to the other side.
-// (Sending a ray that lies in the plane, NaN distance, to one child only is NOT a bug:
-// under the closed-cell rule both children reference every triangle touching the
-// plane, so either child covers the segment.)
-struct NegativeZeroAsPositive : CorrectCrossing {
-    static constexpr const char* name = "broken-negative-zero-as-positive";
-    static SplitCrossing cross(const RayPrecomputed& pre, const Node& node, std::uint32_t index, float t0, float t1) {
-        RayPrecomputed p = pre;
-        const int a = node.axis();
-        if (p.inv_dir[a] == -std::numeric_limits<float>::infinity()) p.dir_negative[a] = false;
-        return cross_split(p, node, index, t0, t1);
-    }
-};
-
-// Closest-hit stopping at the first leaf with a hit, without checking that the hit lies
-// in the leaf's interval.
-struct EarlyExit : CorrectCrossing {
-    static constexpr const char* name = "broken-early-exit";
-    static bool stop_after_leaf(const Hit& best, float) { return best.found(); }
-};
-
-// Stopping when the hit lies in the leaf's (widened) interval: wrong when the next cell
-// overlaps that interval and holds a closer hit or an equal-t hit of a smaller id.
-struct EarlyExitInclusive : CorrectCrossing {
-    static constexpr const char* name = "broken-early-exit-inclusive";
-    static bool stop_after_leaf(const Hit& best, float t1) { return best.found() && best.t <= t1; }
-};
-
-// The correct policy through the test's loop: it must agree everywhere.
-struct Correct : CorrectCrossing {
-    static constexpr const char* name = "correct-through-test-loop";
-};
-
-template <class Policy>
-struct BrokenRecursive : StackPreparation<kMaxTreeDepth> {
-    static constexpr const char* name = Policy::name;
-    using Entry = NodeInterval;
-
-    template <Query Q, class Intersector, class Observer>
-    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
-        return run_query<Q, BrokenRecursive>(d.tree, ray, intersector, observer);
-    }
-
-    template <class Context>
-    static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
-        const TreeView& tree = q.tree;
-        FixedStack<Entry, kMaxTreeDepth> stack;
-        std::uint32_t index = 0;
-        float t0 = interval.lo, t1 = interval.hi;
-        while (true) {
-            Node node = tree.nodes[index];
-            while (!node.is_leaf()) {
-                q.observer.inner_node(index);
-                const SplitCrossing c = Policy::cross(pre, node, index, t0, t1);
-                if (!c.visit_near && !c.visit_far) break;
-                if (!c.visit_near) {
-                    index = c.far_child;
-                    t0 = c.far_t0;
-                } else {
-                    if (c.visit_far) stack.push({c.far_child, c.far_t0, t1}, q.observer);
-                    index = c.near_child;
-                    t1 = c.near_t1;
-                }
-                node = tree.nodes[index];
-            }
-            if (node.is_leaf()) {
-                q.visit_leaf(index, node, t0, t1);
-                if (q.done() || Policy::stop_after_leaf(q.best, t1)) return;
-            }
-            Entry next;
-            do {
-                if (stack.empty()) return;
-                next = stack.pop();
-            } while (next.t0 > q.best.t);
-            index = next.node;
-            t0 = next.t0;
-            t1 = next.t1;
-        }
-    }
-};
+// Teeth (docs/verification.md): the deliberately broken variants of the test kit
+// (testkit/broken_variants.hpp) must be caught by the suites above, and the control,
+// the teeth's harness with every policy correct, must agree everywhere.
 
 template <class V>
 std::uint64_t count_caught(std::string& summary) {
@@ -765,14 +636,16 @@ std::uint64_t count_caught(std::string& summary) {
     return total;
 }
 
+template <class Broken>
+void expect_caught(std::string& summary) {
+    EXPECT_GT(count_caught<Broken>(summary), 0u) << Broken::name << " was not caught";
+}
+
 TEST(TraversalTeeth, BrokenVariantsAreCaught) {
     std::string summary;
-    EXPECT_EQ(count_caught<BrokenRecursive<Correct>>(summary), 0u) << summary;
-    EXPECT_GT(count_caught<BrokenRecursive<UnwidenedSplit>>(summary), 0u) << summary;
-    EXPECT_GT(count_caught<BrokenRecursive<BehindOriginNearOnly>>(summary), 0u) << summary;
-    EXPECT_GT(count_caught<BrokenRecursive<NegativeZeroAsPositive>>(summary), 0u) << summary;
-    EXPECT_GT(count_caught<BrokenRecursive<EarlyExit>>(summary), 0u) << summary;
-    EXPECT_GT(count_caught<BrokenRecursive<EarlyExitInclusive>>(summary), 0u) << summary;
+    EXPECT_EQ(count_caught<testkit::teeth::CorrectThroughHarness>(summary), 0u) << summary;
+    [&]<class... Broken>(VariantList<Broken...>) { (expect_caught<Broken>(summary), ...); }(
+        testkit::teeth::BrokenVariants{});
     std::printf("%s", summary.c_str());
 }
 

@@ -8,14 +8,16 @@
 #include <vector>
 
 #include "kdtrav/kdtrav.hpp"
-#include "support/scenes.hpp"
+#include "testkit/rng.hpp"
+#include "testkit/trees.hpp"
+#include "testkit/scenes.hpp"
 
 namespace kdtrav {
 
 using namespace kdtrav::detail;
 namespace {
 
-using test::HandNode;
+using testkit::HandNode;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -176,7 +178,7 @@ TEST(Validate, RejectsAWrongDepthField) {
 }
 
 // A chain of `inner_count` inner nodes, each with a leaf on one side: depth inner_count.
-test::HandTree chain(std::uint32_t inner_count, bool left_deep) {
+testkit::HandTree chain(std::uint32_t inner_count, bool left_deep) {
     std::vector<HandNode> pre;
     for (std::uint32_t i = 0; i < inner_count; ++i) {
         pre.push_back(HandNode::inner(static_cast<int>(i % 3), 0.0f));
@@ -185,18 +187,18 @@ test::HandTree chain(std::uint32_t inner_count, bool left_deep) {
     pre.push_back(HandNode::make_leaf());
     if (left_deep)
         for (std::uint32_t i = 0; i < inner_count; ++i) pre.push_back(HandNode::make_leaf());
-    return test::make_hand_tree({}, Box{{-1, -1, -1}, {1, 1, 1}}, pre);
+    return testkit::make_hand_tree({}, Box{{-1, -1, -1}, {1, 1, 1}}, pre);
 }
 
 TEST(Validate, AcceptsTheMaximumDepthAndRejectsDeeper) {
     for (bool left_deep : {false, true}) {
-        test::HandTree ok = chain(kMaxTreeDepth, left_deep);
+        testkit::HandTree ok = chain(kMaxTreeDepth, left_deep);
         EXPECT_EQ(measure_depth(ok.nodes), kMaxTreeDepth);
         EXPECT_EQ(ok.view.depth, kMaxTreeDepth);
         EXPECT_EQ(validate_tree(ok.view), Status::ok) << "left_deep " << left_deep;
 
         for (std::uint32_t n : {kMaxTreeDepth + 1, kMaxTreeDepth + 2, 3 * kMaxTreeDepth}) {
-            test::HandTree deep = chain(n, left_deep);
+            testkit::HandTree deep = chain(n, left_deep);
             EXPECT_EQ(measure_depth(deep.nodes), kMaxTreeDepth + 1);
             // Whatever depth the view claims, the tree is too deep for any stack.
             for (std::uint32_t claimed : {kMaxTreeDepth, kMaxTreeDepth + 1, n}) {
@@ -216,17 +218,17 @@ TEST(Validate, MeasureDepthOfMalformedTreesIsTooDeep) {
 }
 
 TEST(Validate, AcceptsBuiltTrees) {
-    for (const test::Scene& s : test::standard_scenes()) {
+    for (const testkit::NamedScene& s : testkit::standard_scenes()) {
         for (float traversal_cost : {15.0f, 1.0f}) {
             BuildConfig config;
             config.traversal_cost = traversal_cost;
-            const test::TestTree t = test::build_test_tree(s.triangles, config);
+            const testkit::TestTree t = testkit::build_test_tree(s.triangles, config);
             ASSERT_TRUE(t.ok()) << s.name;
             EXPECT_EQ(validate_tree(t.tree()), Status::ok) << s.name;
             EXPECT_EQ(measure_depth(t.tree().nodes), t.tree().depth) << s.name;
         }
     }
-    const test::TestTree empty = test::build_test_tree({});
+    const testkit::TestTree empty = testkit::build_test_tree({});
     ASSERT_TRUE(empty.ok());
     EXPECT_EQ(validate_tree(empty.tree()), Status::ok);
 }
@@ -234,12 +236,12 @@ TEST(Validate, AcceptsBuiltTrees) {
 TEST(Validate, RejectsEveryCorruptedWordOfABuiltTreeOrStaysSafe) {
     // Flipping bits of a valid tree must give either invalid_tree or a tree that still
     // satisfies every documented invariant (checked here independently).
-    const test::TestTree t = test::build_test_tree(test::random_soup(21, 60));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(21, 60));
     ASSERT_TRUE(t.ok());
     const TreeView base = t.tree();
     std::vector<Node> nodes(base.nodes.begin(), base.nodes.end());
     std::uint32_t accepted = 0, rejected = 0;
-    test::Rng rng(5);
+    testkit::Rng rng(5);
     for (int trial = 0; trial < 3000; ++trial) {
         std::vector<Node> corrupt = nodes;
         const std::uint32_t i = rng.below(static_cast<std::uint32_t>(corrupt.size()));
@@ -256,7 +258,7 @@ TEST(Validate, RejectsEveryCorruptedWordOfABuiltTreeOrStaysSafe) {
         }
         ++accepted;
         // Independent check of what acceptance promises.
-        for (const test::NodeCell& c : test::node_cells(v)) {
+        for (const testkit::NodeCell& c : testkit::node_cells(v)) {
             const Node& n = v.nodes[c.index];
             if (n.is_leaf()) {
                 ASSERT_LE(std::uint64_t{n.first_reference()} + n.reference_count(), v.references.size());

@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -27,8 +26,14 @@
 #include "kdtrav/variants/ropes.hpp"
 #include "kdtrav/variants/sparse_boxes.hpp"
 #include "scene.hpp"  // support::PreparedVariant
-#include "support/scenes.hpp"
-#include "support/variant_types.hpp"
+#include "testkit/broken_variants.hpp"
+#include "testkit/describe.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
+#include "testkit/variant_types.hpp"
+#include "testkit/visit_log.hpp"
 
 namespace kdtrav {
 
@@ -36,55 +41,15 @@ using namespace kdtrav::detail;
 namespace {
 
 using support::PreparedVariant;
-using test::HandNode;
+using testkit::bits;
+using testkit::brute_force;
+using testkit::describe;
+using testkit::HandNode;
+using testkit::hex;
+using testkit::NodeCell;
+using testkit::VisitLog;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-std::uint32_t bits(float x) { return std::bit_cast<std::uint32_t>(x); }
-
-// ---------------------------------------------------------------------------------
-// Running one ray and checking it.
-
-// Statistics plus the leaves visited, in order.
-struct Recorder : TraversalStats {
-    std::vector<std::uint32_t> visited;
-    void leaf(std::uint32_t index, const Node& node, float t0, float t1) {
-        TraversalStats::leaf(index, node, t0, t1);
-        visited.push_back(index);
-    }
-};
-
-Hit brute_force(std::span<const Triangle> tris, const Ray& ray, Query q) {
-    const BruteForce::Data data{static_cast<std::uint32_t>(tris.size())};
-    NullObserver observer;
-    return q == Query::closest_hit ? kdtrav::trace<BruteForce, Query::closest_hit>(data, tris, ray, observer)
-                                   : kdtrav::trace<BruteForce, Query::any_hit>(data, tris, ray, observer);
-}
-
-// Closed cells with the traversal's own definition (a child is its parent's cell
-// intersected with the child's half-space), written independently of the library.
-std::vector<Box> clamped_cells(const TreeView& tree) {
-    std::vector<Box> cells(tree.nodes.size());
-    if (tree.nodes.empty()) return cells;
-    struct Item {
-        std::uint32_t index;
-        Box cell;
-    };
-    std::vector<Item> stack{{0, tree.bounds}};
-    while (!stack.empty()) {
-        const Item it = stack.back();
-        stack.pop_back();
-        cells[it.index] = it.cell;
-        const Node& n = tree.nodes[it.index];
-        if (n.is_leaf()) continue;
-        Box left = it.cell, right = it.cell;
-        left.hi[n.axis()] = std::min(left.hi[n.axis()], n.split());
-        right.lo[n.axis()] = std::max(right.lo[n.axis()], n.split());
-        stack.push_back({n.right_child(), right});
-        stack.push_back({it.index + 1, left});
-    }
-    return cells;
-}
 
 // ---------------------------------------------------------------------------------
 // An exact SC check, independent of the library: ray parameters compared in exact
@@ -152,19 +117,20 @@ bool line_interval(const Ray& r, const Box& b, Param& lo, Param& hi) {
     return compare_exact(r, lo, hi) <= 0;
 }
 
-// SC: the visited leaves' closed cells cover {o + t d : tmin <= t <= t_stop} inside the
-// scene box, decided exactly.
-bool covers_segment(const std::vector<Box>& cells, const std::vector<std::uint32_t>& visited, const TreeView& tree,
-                    const Ray& ray, float t_stop, std::string& why) {
+// SC: the visited leaves' closed cells (testkit::node_cells, the traversal's own
+// definition: a child is its parent's cell intersected with the child's half-space)
+// cover {o + t d : tmin <= t <= t_stop} inside the scene box, decided exactly.
+bool covers_segment(const std::vector<NodeCell>& cells, const std::vector<testkit::LeafVisit>& visited,
+                    const TreeView& tree, const Ray& ray, float t_stop, std::string& why) {
     Param lo, hi;
     if (!line_interval(ray, tree.bounds, lo, hi)) return true;
     if (compare_exact(ray, {-1, ray.tmin}, lo) > 0) lo = {-1, ray.tmin};
     if (compare_exact(ray, {-1, t_stop}, hi) < 0) hi = {-1, t_stop};
     if (compare_exact(ray, lo, hi) > 0) return true;
     std::vector<std::pair<Param, Param>> pieces;
-    for (std::uint32_t i : visited) {
+    for (const testkit::LeafVisit& leaf : visited) {
         Param a, b;
-        if (line_interval(ray, cells[i], a, b)) pieces.emplace_back(a, b);
+        if (line_interval(ray, cells[leaf.index].cell, a, b)) pieces.emplace_back(a, b);
     }
     std::sort(pieces.begin(), pieces.end(),
               [&](const auto& x, const auto& y) { return compare_exact(ray, x.first, y.first) < 0; });
@@ -184,7 +150,7 @@ bool covers_segment(const std::vector<Box>& cells, const std::vector<std::uint32
 
 struct RayCheck {
     bool check_coverage = false;
-    std::vector<Box> cells;  // clamped_cells(tree), when check_coverage
+    std::vector<NodeCell> cells;  // node_cells(tree), when check_coverage
 };
 
 // Compares one ray with brute force (both queries), checks the step bound, and SC.
@@ -192,28 +158,25 @@ template <class V>
 ::testing::AssertionResult check_ray(const typename V::Data& data, const TreeView& tree,
                                      std::span<const Triangle> tris, const Ray& ray, const RayCheck& rc,
                                      TraversalStats* total = nullptr) {
-    const Hit expect = brute_force(tris, ray, Query::closest_hit);
+    const Hit expect = brute_force(tris, ray);
     const Hit expect_any = brute_force(tris, ray, Query::any_hit);
-    Recorder closest_rec, any_rec;
+    VisitLog closest_rec, any_rec;
     const Hit got = kdtrav::trace<V>(data, tris, ray, closest_rec);
     const Hit any = kdtrav::trace<V, Query::any_hit>(data, tris, ray, any_rec);
     if (total) total->add(closest_rec);
     auto fail = [&](const std::string& what) {
-        return ::testing::AssertionFailure() << V::name << ": " << what << " for " << test::describe(ray);
+        return ::testing::AssertionFailure() << V::name << ": " << what << " for " << describe(ray);
     };
     if (got.prim != expect.prim || bits(got.t) != bits(expect.t) ||
         (got.found() && (bits(got.u) != bits(expect.u) || bits(got.v) != bits(expect.v))))
-        return fail("closest hit prim " + std::to_string(got.prim) + " t=" + test::hex(got.t) + ", brute force prim " +
-                    std::to_string(expect.prim) + " t=" + test::hex(expect.t));
+        return fail("closest hit " + describe(got) + ", brute force " + describe(expect));
     if (any.found() != expect_any.found())
         return fail(std::string("any-hit found=") + (any.found() ? "yes" : "no") + ", brute force " +
                     (expect_any.found() ? "yes" : "no"));
-    if (any.found()) {
-        const TriangleHit h = intersect(TrianglePrecomputed(ray), tris[any.prim], ray.tmin, ray.tmax);
-        if (!h.hit) return fail("any-hit reported a primitive that is not hit");
-    }
+    if (any.found() && !testkit::triangle_hit(tris, any.prim, ray).found())
+        return fail("any-hit reported a primitive that is not hit");
     const std::uint64_t bound = V::max_steps(data);
-    for (const Recorder* r : {&closest_rec, &any_rec}) {
+    for (const VisitLog* r : {&closest_rec, &any_rec}) {
         if (r->steps() > bound)
             return fail("took " + std::to_string(r->steps()) + " steps, bound " + std::to_string(bound));
         // A query the walk answered alone stays within the walk's own part of the bound.
@@ -237,7 +200,7 @@ void check_rays(const TreeView& tree, std::span<const Triangle> tris, const std:
     ASSERT_EQ(prepared.status, Status::ok) << what;
     RayCheck rc;
     rc.check_coverage = check_coverage;
-    if (check_coverage) rc.cells = clamped_cells(tree);
+    if (check_coverage) rc.cells = testkit::node_cells(tree);
     std::size_t failures = 0, handed = 0;
     for (const Ray& r : rays) {
         TraversalStats stats;
@@ -257,7 +220,7 @@ void check_rays(const TreeView& tree, std::span<const Triangle> tris, const std:
 template <class T>
 class AuxVariant : public ::testing::Test {};
 using AuxVariants = ::testing::Types<Ropes, RopeTrees, Backtrack, SparseBoxes>;
-TYPED_TEST_SUITE(AuxVariant, AuxVariants, test::VariantTestName);
+TYPED_TEST_SUITE(AuxVariant, AuxVariants, testkit::VariantTestName);
 
 // ---------------------------------------------------------------------------------
 // Scenes with exact coincidences.
@@ -285,7 +248,7 @@ void grid_preorder(const Box& cell, std::vector<HandNode>& out) {
 // Small triangles with vertices on the 1/2 grid of [0, 4]^3: many of them lie in cell
 // faces or meet cell edges.
 std::vector<Triangle> half_grid_triangles(std::uint32_t seed, std::size_t count) {
-    test::Rng rng(seed);
+    testkit::Rng rng(seed);
     std::vector<Triangle> out;
     for (std::size_t i = 0; i < count; ++i) {
         const Vec3 c{rng.grid(0, 4, 2), rng.grid(0, 4, 2), rng.grid(0, 4, 2)};
@@ -318,7 +281,7 @@ std::vector<Vec3> dyadic_directions() {
 // Rays from points of the 1/2 grid of [-1, 5]^3 (on cell faces, edges, vertices, and
 // outside the scene box) in dyadic directions, with assorted intervals.
 std::vector<Ray> grid_rays(std::uint32_t seed, std::size_t count, float lo = -1.0f, float hi = 5.0f) {
-    test::Rng rng(seed);
+    testkit::Rng rng(seed);
     const std::vector<Vec3> dirs = dyadic_directions();
     std::vector<Ray> out;
     for (std::size_t i = 0; i < count; ++i) {
@@ -336,16 +299,16 @@ std::vector<Ray> grid_rays(std::uint32_t seed, std::size_t count, float lo = -1.
     return out;
 }
 
-test::HandTree grid_tree(std::uint32_t seed, std::size_t triangles) {
+testkit::HandTree grid_tree(std::uint32_t seed, std::size_t triangles) {
     const Box bounds{{0, 0, 0}, {4, 4, 4}};
     std::vector<HandNode> pre;
     grid_preorder(bounds, pre);
-    return test::make_hand_tree(half_grid_triangles(seed, triangles), bounds, pre);
+    return testkit::make_hand_tree(half_grid_triangles(seed, triangles), bounds, pre);
 }
 
 // Flat cells: x = 2 is split twice at the same position on both sides (cells [2, 2]),
 // y = 2 and z = 1 too, deeper down; the triangles of half_grid_triangles lie in them.
-test::HandTree flat_cell_tree(std::uint32_t seed) {
+testkit::HandTree flat_cell_tree(std::uint32_t seed) {
     const HandNode I = HandNode::make_leaf();
     auto X = [](float s) { return HandNode::inner(0, s); };
     auto Y = [](float s) { return HandNode::inner(1, s); };
@@ -361,12 +324,12 @@ test::HandTree flat_cell_tree(std::uint32_t seed) {
         Z(1), I, Z(1), I, I,           //     y<=2: z=1 doubled
         Y(2), I, X(3), I, I,           //     y>=2: [2,2] flat, then x=3
     };
-    return test::make_hand_tree(half_grid_triangles(seed, 60), Box{{0, 0, 0}, {4, 4, 4}}, pre);
+    return testkit::make_hand_tree(half_grid_triangles(seed, 60), Box{{0, 0, 0}, {4, 4, 4}}, pre);
 }
 
 // Split planes outside their node's cell (validate_tree accepts them): the child beyond
 // such a split has an empty cell.
-test::HandTree outside_split_tree(std::uint32_t seed) {
+testkit::HandTree outside_split_tree(std::uint32_t seed) {
     const HandNode I = HandNode::make_leaf();
     const std::vector<HandNode> pre = {
         HandNode::inner(0, 6),   // beyond the box: right child empty
@@ -375,12 +338,12 @@ test::HandTree outside_split_tree(std::uint32_t seed) {
         HandNode::inner(2, 2), HandNode::inner(0, 4), I, I, I,  // x = 4 on the box face
         I,
     };
-    return test::make_hand_tree(half_grid_triangles(seed, 40), Box{{0, 0, 0}, {4, 4, 4}}, pre);
+    return testkit::make_hand_tree(half_grid_triangles(seed, 40), Box{{0, 0, 0}, {4, 4, 4}}, pre);
 }
 
 // Rays lying in the planes x = 2, y = 2, z = 1 (the flat cells), from grid points.
 std::vector<Ray> in_plane_rays(std::uint32_t seed, std::size_t count) {
-    test::Rng rng(seed);
+    testkit::Rng rng(seed);
     const std::vector<Vec3> dirs = dyadic_directions();
     std::vector<Ray> out;
     for (std::size_t i = 0; i < count; ++i) {
@@ -397,7 +360,7 @@ std::vector<Ray> in_plane_rays(std::uint32_t seed, std::size_t count) {
 }
 
 std::vector<Ray> generic_grid_rays(std::uint32_t seed, std::size_t count) {
-    test::Rng rng(seed);
+    testkit::Rng rng(seed);
     std::vector<Ray> rays;
     for (std::size_t i = 0; i < count; ++i) {
         Ray r;
@@ -420,7 +383,7 @@ TEST(AuxHandTrees, AreValid) {
 
 TYPED_TEST(AuxVariant, GridThroughEdgesAndVertices) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-        const test::HandTree t = grid_tree(seed, 40 * seed);
+        const testkit::HandTree t = grid_tree(seed, 40 * seed);
         check_rays<TypeParam>(t.view, t.triangles, grid_rays(100 + seed, 1500), true,
                               "grid seed " + std::to_string(seed));
     }
@@ -429,19 +392,19 @@ TYPED_TEST(AuxVariant, GridThroughEdgesAndVertices) {
 // Directions k/16 that are not powers of two: most crossings are not floats, so the walk
 // decides almost everything itself, and the ties that remain are exact ones.
 TYPED_TEST(AuxVariant, GridGenericDirections) {
-    const test::HandTree t = grid_tree(4, 100);
+    const testkit::HandTree t = grid_tree(4, 100);
     check_rays<TypeParam>(t.view, t.triangles, generic_grid_rays(44, 3000), true, "grid, generic directions");
 }
 
 TYPED_TEST(AuxVariant, FlatCellsAndRaysInSplitPlanes) {
-    const test::HandTree t = flat_cell_tree(7);
+    const testkit::HandTree t = flat_cell_tree(7);
     ASSERT_EQ(validate_tree(t.view), Status::ok);
     check_rays<TypeParam>(t.view, t.triangles, grid_rays(8, 1500), true, "flat cells, grid rays");
     check_rays<TypeParam>(t.view, t.triangles, in_plane_rays(9, 1500), true, "flat cells, in-plane rays");
 }
 
 TYPED_TEST(AuxVariant, SplitsOutsideTheirCells) {
-    const test::HandTree t = outside_split_tree(11);
+    const testkit::HandTree t = outside_split_tree(11);
     ASSERT_EQ(validate_tree(t.view), Status::ok);
     check_rays<TypeParam>(t.view, t.triangles, grid_rays(12, 1000), true, "outside splits");
 }
@@ -451,35 +414,35 @@ TYPED_TEST(AuxVariant, BuiltDyadicScenes) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
         BuildConfig config;
         if (seed != 2) config.traversal_cost = 1.0f;  // deep: many small, thin and flat cells
-        std::vector<Triangle> tris = test::dyadic_grid_scene(20 + seed, 150, 2, 4);
-        const test::TestTree t = test::build_test_tree(std::move(tris), config);
+        std::vector<Triangle> tris = testkit::dyadic_grid_scene(20 + seed, 150, 2, 4);
+        const testkit::TestTree t = testkit::build_test_tree(std::move(tris), config);
         ASSERT_TRUE(t.ok());
         std::vector<Ray> rays = grid_rays(30 + seed, 1500, -3.0f, 3.0f);
         check_rays<TypeParam>(t.tree(), t.triangles, rays, true, "dyadic scene " + std::to_string(seed));
         // The shared generators too.
-        check_rays<TypeParam>(t.tree(), t.triangles, test::mixed_rays(40 + seed, t.tree(), t.triangles, 1500), true,
+        check_rays<TypeParam>(t.tree(), t.triangles, testkit::mixed_rays(40 + seed, t.tree(), t.triangles, 1500), true,
                               "dyadic scene, mixed rays " + std::to_string(seed));
     }
 }
 
 // Origins exactly on split planes and cell faces, half of them lying in the plane.
 TYPED_TEST(AuxVariant, OriginsOnSplitPlanes) {
-    const test::TestTree t = test::build_test_tree(test::box_scene(5, 20));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::box_scene(5, 20));
     ASSERT_TRUE(t.ok());
-    test::Rng rng(6);
-    check_rays<TypeParam>(t.tree(), t.triangles, test::split_plane_rays(rng, t.tree(), 2000), true, "split planes");
-    check_rays<TypeParam>(t.tree(), t.triangles, test::cell_boundary_rays(rng, t.tree(), 1000), true,
+    testkit::Rng rng(6);
+    check_rays<TypeParam>(t.tree(), t.triangles, testkit::split_plane_rays(rng, t.tree(), 2000), true, "split planes");
+    check_rays<TypeParam>(t.tree(), t.triangles, testkit::cell_boundary_rays(rng, t.tree(), 1000), true,
                           "cell boundaries");
-    check_rays<TypeParam>(t.tree(), t.triangles, test::axis_aligned_rays(rng, t.tree().bounds, t.triangles, 1000),
+    check_rays<TypeParam>(t.tree(), t.triangles, testkit::axis_aligned_rays(rng, t.tree().bounds, t.triangles, 1000),
                           true, "axis-aligned");
 }
 
-// Random scenes: std::mt19937 through test::Rng's integer-to-float conversion.
+// Random scenes: std::mt19937 through testkit::Rng's integer-to-float conversion.
 TYPED_TEST(AuxVariant, RandomScenes) {
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
-        const test::TestTree t = test::build_test_tree(test::random_soup(seed * 7, 100 * seed));
+        const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(seed * 7, 100 * seed));
         ASSERT_TRUE(t.ok());
-        check_rays<TypeParam>(t.tree(), t.triangles, test::mixed_rays(seed, t.tree(), t.triangles, 2000), true,
+        check_rays<TypeParam>(t.tree(), t.triangles, testkit::mixed_rays(seed, t.tree(), t.triangles, 2000), true,
                               "soup " + std::to_string(seed));
     }
 }
@@ -487,23 +450,23 @@ TYPED_TEST(AuxVariant, RandomScenes) {
 // Scenes at extreme magnitudes and the flat scene (a scene box of zero thickness).
 TYPED_TEST(AuxVariant, ExtremeAndFlatScenes) {
     std::vector<std::pair<std::string, std::vector<Triangle>>> scenes;
-    scenes.emplace_back("huge", test::scaled_to(test::random_soup(3, 100), 1e30f));
-    scenes.emplace_back("tiny", test::scaled_to(test::dyadic_grid_scene(4, 100), 1e-30f));
-    scenes.emplace_back("flat", test::flat_scene(5, 100));
-    scenes.emplace_back("coplanar", test::coplanar_stack(6, 5, 20));
-    scenes.emplace_back("degenerate", test::degenerate_scene(7, 100));
+    scenes.emplace_back("huge", testkit::scaled_to(testkit::random_soup(3, 100), 1e30f));
+    scenes.emplace_back("tiny", testkit::scaled_to(testkit::dyadic_grid_scene(4, 100), 1e-30f));
+    scenes.emplace_back("flat", testkit::flat_scene(5, 100));
+    scenes.emplace_back("coplanar", testkit::coplanar_stack(6, 5, 20));
+    scenes.emplace_back("degenerate", testkit::degenerate_scene(7, 100));
     for (auto& [name, tris] : scenes) {
-        const test::TestTree t = test::build_test_tree(tris);
+        const testkit::TestTree t = testkit::build_test_tree(tris);
         ASSERT_TRUE(t.ok()) << name;
-        check_rays<TypeParam>(t.tree(), t.triangles, test::mixed_rays(8, t.tree(), t.triangles, 1500), true, name);
+        check_rays<TypeParam>(t.tree(), t.triangles, testkit::mixed_rays(8, t.tree(), t.triangles, 1500), true, name);
     }
 }
 
 // Direction components the float filter cannot bound (subnormal, below 2^-100, above
 // 2^100) and origins beyond kMaxCoordinate: every decision goes exact.
 TYPED_TEST(AuxVariant, UntrustedDirectionsAndOrigins) {
-    const test::HandTree t = grid_tree(5, 60);
-    test::Rng rng(13);
+    const testkit::HandTree t = grid_tree(5, 60);
+    testkit::Rng rng(13);
     std::vector<Ray> rays;
     const float odd[] = {1e-40f, -1e-40f, 0x1p-120f, -0x1p-110f, 0x1p110f, -0x1p120f, 0x1p-100f};
     for (int i = 0; i < 1500; ++i) {
@@ -519,14 +482,14 @@ TYPED_TEST(AuxVariant, UntrustedDirectionsAndOrigins) {
 }
 
 TYPED_TEST(AuxVariant, MalformedRaysMiss) {
-    const test::HandTree t = grid_tree(6, 30);
+    const testkit::HandTree t = grid_tree(6, 30);
     PreparedVariant<TypeParam> p(t.view);
     ASSERT_EQ(p.status, Status::ok);
-    for (const Ray& r : test::malformed_rays()) {
+    for (const Ray& r : testkit::malformed_rays()) {
         TraversalStats stats;
         const Hit h = kdtrav::trace<TypeParam, Query::closest_hit>(p.data, t.triangles, r, stats);
-        EXPECT_FALSE(h.found()) << test::describe(r);
-        EXPECT_EQ(stats.steps(), 0u) << test::describe(r);
+        EXPECT_FALSE(h.found()) << describe(r);
+        EXPECT_EQ(stats.steps(), 0u) << describe(r);
     }
 }
 
@@ -539,7 +502,7 @@ TYPED_TEST(AuxVariant, ExitThroughVertexAndEdge) {
     // One triangle beyond the vertex (2, 2, 2), touching it; one in a cell the diagonal
     // only touches at the vertex (it must not be needed, but may be tested).
     const std::vector<Triangle> tris = {{{2, 2, 2}, {3, 2, 2}, {2, 3, 2}}, {{3, 3, 3}, {4, 3, 3}, {3, 4, 3}}};
-    const test::HandTree t = test::make_hand_tree(tris, bounds, pre);
+    const testkit::HandTree t = testkit::make_hand_tree(tris, bounds, pre);
     std::vector<Ray> rays;
     for (float s : {1.0f, -1.0f}) {
         rays.push_back({{0.5f, 0.5f, 0.5f}, {s, s, s}});
@@ -555,7 +518,7 @@ TYPED_TEST(AuxVariant, ExitThroughVertexAndEdge) {
 
 // tmax = +inf, tmin > 0, tmin == tmax, including the point segment at a cell vertex.
 TYPED_TEST(AuxVariant, IntervalEdgeCases) {
-    const test::HandTree t = grid_tree(9, 80);
+    const testkit::HandTree t = grid_tree(9, 80);
     std::vector<Ray> rays;
     for (const Vec3& d : dyadic_directions()) {
         rays.push_back({{2, 2, 2}, d, 0.0f, kInf});
@@ -568,70 +531,35 @@ TYPED_TEST(AuxVariant, IntervalEdgeCases) {
     check_rays<TypeParam>(t.view, t.triangles, rays, true, "intervals");
 }
 
-// The checks have teeth: a rope traversal as it is usually written (the exit face by
-// the smallest computed distance, the next leaf by locating the computed exit point,
-// ties to the right) fails them on the grid.
-Hit naive_rope_trace(const Ropes::Data& d, std::span<const Triangle> tris, const Ray& ray, Recorder& rec) {
-    auto q = make_query<Query::closest_hit>(d.tree, ray, TriangleIntersector(tris), rec);
-    Hit& best = q.best;
-    const RayPrecomputed pre(ray);
-    const TInterval iv = root_interval(d.tree, pre, ray);
-    if (!(iv.lo <= iv.hi)) return best;
-    float t = iv.lo;
-    std::uint32_t node = 0;
-    for (int guard = 0; guard < 100000; ++guard) {
-        const Vec3 p = ray.org + ray.dir * t;
-        while (!d.tree.nodes[node].is_leaf()) {
-            const Node& n = d.tree.nodes[node];
-            node = p[n.axis()] < n.split() ? node + 1 : n.right_child();
-        }
-        const LeafLinks& links = d.ropes.of(node);
-        float exit = kInf;
-        int axis = 0;
-        for (int a = 0; a < 3; ++a) {
-            if (ray.dir[a] == 0.0f) continue;
-            const float e = pre.distance_to_plane(a, ray.dir[a] < 0 ? links.cell.lo[a] : links.cell.hi[a]);
-            if (e < exit) {
-                exit = e;
-                axis = a;
-            }
-        }
-        q.visit_leaf(node, d.tree.nodes[node], t, exit);
-        if (exit >= best.t) return best;
-        node = links.link[face_slot(axis, ray.dir[axis] > 0)];
-        if (node == kNoLink) return best;
-        t = exit;
-    }
-    return best;
-}
-
-template <class Tree>
-void count_naive_failures(const Tree& t, const TreeView& view, std::span<const Triangle> tris,
-                          const std::vector<Ray>& rays, std::size_t& wrong, std::size_t& uncovered) {
-    PreparedVariant<Ropes> p(view);
+// The checks have teeth: a rope traversal as it is usually written (the test kit's
+// broken-naive-ropes: the exit face by the smallest computed distance, the next leaf by
+// locating the computed exit point, ties to the right) fails them on the grid.
+void count_naive_failures(const TreeView& view, std::span<const Triangle> tris, const std::vector<Ray>& rays,
+                          std::size_t& wrong, std::size_t& uncovered) {
+    using NaiveRopes = testkit::teeth::NaiveRopes;
+    PreparedVariant<NaiveRopes> p(view);
     ASSERT_EQ(p.status, Status::ok);
-    const std::vector<Box> cells = clamped_cells(view);
+    const std::vector<NodeCell> cells = testkit::node_cells(view);
     for (const Ray& r : rays) {
-        Recorder rec;
-        const Hit got = naive_rope_trace(p.data, tris, r, rec);
-        const Hit expect = brute_force(tris, r, Query::closest_hit);
+        VisitLog log;
+        const Hit got = kdtrav::trace<NaiveRopes>(p.data, tris, r, log);
+        const Hit expect = brute_force(tris, r);
         wrong += got.prim != expect.prim || bits(got.t) != bits(expect.t);
         std::string why;
-        uncovered += !covers_segment(cells, rec.visited, view, r, got.t, why);
+        uncovered += !covers_segment(cells, log.visited, view, r, got.t, why);
     }
-    (void)t;
 }
 
 TEST(AuxTeeth, NaiveRopesAreCaught) {
     std::size_t wrong = 0, uncovered = 0;
-    const test::HandTree grid = grid_tree(3, 120);
-    count_naive_failures(grid, grid.view, grid.triangles, generic_grid_rays(5, 3000), wrong, uncovered);
+    const testkit::HandTree grid = grid_tree(3, 120);
+    count_naive_failures(grid.view, grid.triangles, generic_grid_rays(5, 3000), wrong, uncovered);
     BuildConfig deep;
     deep.traversal_cost = 1.0f;
-    const test::TestTree built = test::build_test_tree(test::dyadic_grid_scene(21, 150, 2, 4), deep);
+    const testkit::TestTree built = testkit::build_test_tree(testkit::dyadic_grid_scene(21, 150, 2, 4), deep);
     ASSERT_TRUE(built.ok());
-    count_naive_failures(built, built.tree(), built.triangles,
-                         test::mixed_rays(41, built.tree(), built.triangles, 3000), wrong, uncovered);
+    count_naive_failures(built.tree(), built.triangles, testkit::mixed_rays(41, built.tree(), built.triangles, 3000),
+                         wrong, uncovered);
     std::printf("naive ropes: %zu of 6000 rays answer unlike brute force, %zu leave the segment uncovered\n", wrong,
                 uncovered);
     EXPECT_GT(wrong, 0u);
@@ -643,7 +571,7 @@ TEST(AuxTeeth, NaiveRopesAreCaught) {
 
 TYPED_TEST(AuxVariant, AuxBytesAreExact) {
     using V = TypeParam;
-    const test::TestTree t = test::build_test_tree(test::random_soup(2, 200));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(2, 200));
     ASSERT_TRUE(t.ok());
     const TreeView& tree = t.tree();
     const std::size_t need = V::aux_bytes(tree);
@@ -660,7 +588,7 @@ TYPED_TEST(AuxVariant, AuxBytesAreExact) {
     // A misaligned start costs at most 3 bytes.
     EXPECT_EQ(V::prepare(tree, all.subspan(1, need + 3), data), Status::ok);
     // The prepared data answers like brute force.
-    const std::vector<Ray> rays = test::mixed_rays(3, tree, t.triangles, 300);
+    const std::vector<Ray> rays = testkit::mixed_rays(3, tree, t.triangles, 300);
     for (const Ray& r : rays) EXPECT_TRUE(check_ray<V>(data, tree, t.triangles, r, RayCheck{}));
 }
 
@@ -675,7 +603,7 @@ TYPED_TEST(AuxVariant, EmptyAndInvalidTrees) {
     NullObserver obs;
     EXPECT_FALSE((kdtrav::trace<V, Query::closest_hit>(data, none, r, obs).found()));
 
-    test::HandTree bad = grid_tree(1, 5);
+    testkit::HandTree bad = grid_tree(1, 5);
     bad.view.depth += 1;  // fails validate_tree
     EXPECT_EQ(V::aux_bytes(bad.view), 0u);
     std::vector<std::byte> aux(1 << 16);
@@ -684,14 +612,14 @@ TYPED_TEST(AuxVariant, EmptyAndInvalidTrees) {
 
 // The byte counts the documentation states.
 TEST(AuxMemory, BytesPerNodeAndLeaf) {
-    const test::TestTree t = test::build_test_tree(test::random_soup(4, 300));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(4, 300));
     ASSERT_TRUE(t.ok());
     const TreeView& tree = t.tree();
     const std::size_t nodes = tree.nodes.size(), leaves = (nodes + 1) / 2, rank = (nodes + 31) / 32 * 8;
     EXPECT_EQ(Ropes::aux_bytes(tree), rank + 48 * leaves);
     EXPECT_EQ(Backtrack::aux_bytes(tree), 28 * nodes);
     std::size_t augmented = 0;
-    for (const test::NodeCell& c : test::node_cells(tree)) augmented += c.depth % kSparseBoxLevels == 0;
+    for (const NodeCell& c : testkit::node_cells(tree)) augmented += c.depth % kSparseBoxLevels == 0;
     EXPECT_EQ(SparseBoxes::aux_bytes(tree), rank + 28 * augmented);
     PreparedVariant<RopeTrees> rt(tree);
     ASSERT_EQ(rt.status, Status::ok);
@@ -729,7 +657,7 @@ TEST(RayParamCompare, CoincidencesAreUnknown) {
 // Whatever order() proves holds in exact arithmetic: against integers on dyadic values
 // k / 256 (|k| < 2^12), with ties and near-ties common.
 TEST(RayParamCompare, NeverWrongAgainstIntegerArithmetic) {
-    test::Rng rng(77);
+    testkit::Rng rng(77);
     auto value = [&](bool nonzero) {
         int k = 0;
         do k = rng.between(-4095, 4095);
@@ -769,8 +697,8 @@ TEST(RayParamCompare, NeverWrongAgainstIntegerArithmetic) {
         const Comparison got_t = ray.compare(A, RayParam::plain(static_cast<float>(t) / 256.0f));
         if (got_t != Comparison::unknown) {
             ASSERT_EQ(got_t == Comparison::less ? -1 : 1, expect_t)
-                << i << " o=" << o[a] << " d=" << d[a] << " p=" << pa << " t=" << t << " bounds " << test::hex(A.bounds.lo)
-                << " " << test::hex(A.bounds.hi);
+                << i << " o=" << o[a] << " d=" << d[a] << " p=" << pa << " t=" << t << " bounds " << hex(A.bounds.lo)
+                << " " << hex(A.bounds.hi);
         }
     }
     EXPECT_GT(decided, 100000u);  // the filter decides the clear cases
@@ -780,19 +708,19 @@ TEST(RayParamCompare, NeverWrongAgainstIntegerArithmetic) {
 // Measurements for the report: per-ray work against recursive-direction.
 
 TEST(AuxMeasure, PerRayWorkAgainstRecursiveDirection) {
-    const test::TestTree t = test::build_test_tree(test::random_soup(2024, 3000));
+    const testkit::TestTree t = testkit::build_test_tree(testkit::random_soup(2024, 3000));
     ASSERT_TRUE(t.ok());
     const TreeView& tree = t.tree();
     const TreeStatistics ts = tree_statistics(tree, 15.0f, 20.0f);
     std::printf("scene random_soup(2024, 3000): %zu nodes (%u inner, %u leaves), depth %u\n", tree.nodes.size(),
                 ts.inner_nodes, ts.leaves, tree.depth);
-    test::Rng rng(5);
+    testkit::Rng rng(5);
     struct RaySet {
         const char* name;
         std::vector<Ray> rays;
     };
-    RaySet sets[] = {{"random", test::random_rays(rng, tree.bounds, 20000)},
-                     {"aimed", test::aimed_rays(rng, tree.bounds, t.triangles, 20000)}};
+    RaySet sets[] = {{"random", testkit::random_rays(rng, tree.bounds, 20000)},
+                     {"aimed", testkit::aimed_rays(rng, tree.bounds, t.triangles, 20000)}};
     for (const RaySet& set : sets) {
         std::printf("%s rays (%zu), closest hit, per ray:\n", set.name, set.rays.size());
         std::printf("  %-20s %8s %8s %8s %8s %8s %8s %9s %10s\n", "variant", "inner", "leaves", "steps", "prims",

@@ -18,13 +18,10 @@
 // and segments ending exactly on a plane.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <limits>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,26 +31,39 @@
 #include "kdtrav/variants/sequential.hpp"
 #include "kdtrav/variants/short_stack.hpp"
 #include "kdtrav/variants/stack_spilling.hpp"
+#include "mesh.hpp"  // support::bounds_of
+#include "testkit/describe.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/rng.hpp"
+#include "testkit/trees.hpp"
+#include "testkit/variant_types.hpp"
+#include "testkit/visit_log.hpp"
 
 namespace kdtrav {
 
 using namespace kdtrav::detail;
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+using testkit::bits;
+using testkit::describe;
+using testkit::HandNode;
+using testkit::LeafVisit;
+using testkit::prepared;
+using testkit::Rng;
+using testkit::VisitLog;
 
-std::uint32_t bits(float x) { return std::bit_cast<std::uint32_t>(x); }
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // ---------------------------------------------------------------------------------
-// Scenes that own their memory. Not copyable: the view points into the vectors.
+// Scenes: a hand-written tree or a built one over its triangles. Not copyable: the
+// view points into the tree it was made from.
 
 struct TestScene {
     std::string name;
-    std::vector<Triangle> triangles;
-    std::vector<Node> nodes;
-    std::vector<std::uint32_t> refs;
-    std::vector<std::byte> arena;  // built scenes only
+    testkit::HandTree hand;   // hand-written scenes
+    testkit::TestTree built;  // built scenes
+    std::span<const Triangle> triangles;
     TreeView tree;
 
     TestScene() = default;
@@ -70,128 +80,71 @@ struct Sketch {
 Sketch leaf() { return {}; }
 Sketch split(int axis, float pos, Sketch left, Sketch right) { return {axis, pos, {std::move(left), std::move(right)}}; }
 
-Box bounds_of(const Triangle& t) {
-    Box b;
-    b.extend(t.v0);
-    b.extend(t.v1);
-    b.extend(t.v2);
-    return b;
-}
-
-bool closed_overlap(const Box& a, const Box& b) {
-    for (int k = 0; k < 3; ++k)
-        if (a.lo[k] > b.hi[k] || b.lo[k] > a.hi[k]) return false;
-    return true;
-}
-
-// Depth-first layout (left child right after its parent). A leaf references every
-// triangle whose bounding box meets its closed cell: a superset of the triangles that
-// touch it, so reference completeness (RC, docs/contract.md) holds.
-void emit(const Sketch& s, const Box& cell, TestScene& scene) {
-    const std::uint32_t index = static_cast<std::uint32_t>(scene.nodes.size());
-    scene.nodes.emplace_back();
+// The sketch in preorder, as testkit::make_hand_tree takes it.
+void flatten(const Sketch& s, std::vector<HandNode>& out) {
     if (s.kids.empty()) {
-        const std::uint32_t first = static_cast<std::uint32_t>(scene.refs.size());
-        for (std::uint32_t i = 0; i < scene.triangles.size(); ++i)
-            if (closed_overlap(bounds_of(scene.triangles[i]), cell)) scene.refs.push_back(i);
-        scene.nodes[index] = Node::leaf(first, static_cast<std::uint32_t>(scene.refs.size()) - first);
+        out.push_back(HandNode::make_leaf());
         return;
     }
-    Box left = cell, right = cell;
-    left.hi[s.axis] = s.split;
-    right.lo[s.axis] = s.split;
-    emit(s.kids[0], left, scene);
-    const std::uint32_t right_index = static_cast<std::uint32_t>(scene.nodes.size());
-    emit(s.kids[1], right, scene);
-    scene.nodes[index] = Node::inner(s.axis, s.split, right_index);
+    out.push_back(HandNode::inner(s.axis, s.split));
+    flatten(s.kids[0], out);
+    flatten(s.kids[1], out);
 }
 
-void finish_view(TestScene& scene, const Box& bounds) {
-    scene.tree.nodes = scene.nodes;
-    scene.tree.references = scene.refs;
-    scene.tree.bounds = bounds;
-    scene.tree.primitive_count = static_cast<std::uint32_t>(scene.triangles.size());
-    scene.tree.depth = measure_depth(scene.nodes);
-}
-
+// Leaves reference every triangle whose bounding box meets their closed cell: a
+// superset of the triangles that touch it, so reference completeness (RC,
+// docs/contract.md) holds.
 void make_hand_scene(TestScene& scene, std::string name, const Sketch& sketch, const Box& bounds,
                      std::vector<Triangle> triangles) {
     scene.name = std::move(name);
-    scene.triangles = std::move(triangles);
-    for (const Triangle& t : scene.triangles) {
-        const Box b = bounds_of(t);
+    for (const Triangle& t : triangles) {
+        const Box b = support::bounds_of(t);
         ASSERT_TRUE(bounds.contains(b.lo) && bounds.contains(b.hi)) << scene.name << ": a triangle outside the box";
     }
-    emit(sketch, bounds, scene);
-    finish_view(scene, bounds);
+    std::vector<HandNode> preorder;
+    flatten(sketch, preorder);
+    scene.hand = testkit::make_hand_tree(std::move(triangles), bounds, preorder);
+    scene.triangles = scene.hand.triangles;
+    scene.tree = scene.hand.view;
     ASSERT_EQ(validate_tree(scene.tree), Status::ok) << scene.name;
 }
 
 void make_built_scene(TestScene& scene, std::string name, std::vector<Triangle> triangles) {
     scene.name = std::move(name);
-    scene.triangles = std::move(triangles);
-    BuildConfig config;
-    scene.arena.assign(required_bytes(scene.triangles.size(), config), std::byte{0});
-    const BuildResult r = build(scene.triangles, scene.arena, config);
-    ASSERT_EQ(r.status, Status::ok) << scene.name;
-    scene.tree = r.tree;
+    scene.built = testkit::build_test_tree(std::move(triangles));
+    ASSERT_TRUE(scene.built.ok()) << scene.name;
+    scene.triangles = scene.built.triangles;
+    scene.tree = scene.built.tree();
     ASSERT_EQ(validate_tree(scene.tree), Status::ok) << scene.name;
 }
 
-// Our own int -> float conversion: k / den with k from std::mt19937, whose output the
-// standard fixes (std::uniform_*_distribution is implementation-defined).
-class Dyadic {
-public:
-    explicit Dyadic(std::uint32_t seed) : rng_(seed) {}
-    int between(int lo, int hi) {
-        const std::uint32_t n = static_cast<std::uint32_t>(hi - lo + 1);
-        return lo + static_cast<int>(static_cast<std::uint32_t>(rng_()) % n);
-    }
-    float grid(int lo, int hi, int den) { return static_cast<float>(between(lo * den, hi * den)) / static_cast<float>(den); }
-    Vec3 point(int lo, int hi, int den) { return {grid(lo, hi, den), grid(lo, hi, den), grid(lo, hi, den)}; }
-
-private:
-    std::mt19937 rng_;
-};
-
+// Triangles with vertices on the 1/4 grid of [0, 8]^3, half of them axis-aligned
+// (flat cells), some duplicated (ties broken by the primitive id).
 std::vector<Triangle> random_grid_triangles(std::uint32_t seed, int count) {
-    Dyadic d(seed);
+    Rng rng(seed);
+    auto offset = [&] {
+        const float x = rng.grid(-1, 1, 4), y = rng.grid(-1, 1, 4);
+        return Vec3{x, y, rng.grid(-1, 1, 4)};
+    };
     std::vector<Triangle> out;
     for (int i = 0; i < count; ++i) {
-        const Vec3 c = d.point(0, 8, 4);
-        Triangle t{c, c + Vec3{d.grid(-1, 1, 4), d.grid(-1, 1, 4), d.grid(-1, 1, 4)},
-                   c + Vec3{d.grid(-1, 1, 4), d.grid(-1, 1, 4), d.grid(-1, 1, 4)}};
-        const int kind = d.between(0, 5);
+        const float cx = rng.grid(0, 8, 4), cy = rng.grid(0, 8, 4);
+        const Vec3 c{cx, cy, rng.grid(0, 8, 4)};
+        const Vec3 b = c + offset();
+        Triangle t{c, b, c + offset()};
+        const int kind = rng.between(0, 5);
         if (kind < 3) {  // axis-aligned: all three vertices in one plane (flat cells)
             t.v1[kind] = c[kind];
             t.v2[kind] = c[kind];
         }
         out.push_back(t);
-        if (d.between(0, 9) == 0) out.push_back(t);  // duplicates: tie-break by prim id
+        if (rng.between(0, 9) == 0) out.push_back(t);  // duplicates: tie-break by prim id
     }
     return out;
 }
 
-// ---------------------------------------------------------------------------------
-// Observers and runners.
-
-struct LeafLog : TraversalStats {
-    std::vector<std::array<std::uint32_t, 3>> visited;
-    void leaf(std::uint32_t index, const Node& node, float t0, float t1) {
-        TraversalStats::leaf(index, node, t0, t1);
-        visited.push_back({index, bits(t0), bits(t1)});
-    }
-};
-
-template <class V>
-typename V::Data prepared(const TreeView& tree) {
-    typename V::Data data{};
-    EXPECT_EQ(V::prepare(tree, {}, data), Status::ok) << V::name;
-    return data;
-}
-
 template <class V, Query Q>
-Hit run(const TestScene& scene, const typename V::Data& data, const Ray& ray, LeafLog& log) {
+Hit run(const TestScene& scene, const typename V::Data& data, const Ray& ray, VisitLog& log) {
     return kdtrav::trace<V, Q>(data, scene.triangles, ray, log);
 }
 
@@ -222,29 +175,21 @@ struct Totals {
     std::uint64_t failures = 0;
 };
 
-std::string describe(const Ray& r) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "org (%a %a %a) dir (%a %a %a) t [%a, %a]", r.org[0], r.org[1], r.org[2], r.dir[0],
-                  r.dir[1], r.dir[2], r.tmin, r.tmax);
-    return buf;
-}
-
 // What the references say about one ray: brute force's closest and any hit, and the
 // leaves recursive-direction visits.
 struct Reference {
     Hit closest;
     bool any = false;
-    std::vector<std::array<std::uint32_t, 3>> leaves;
+    std::vector<LeafVisit> leaves;
 };
 
 Reference reference(const TestScene& scene, const Ray& ray) {
-    const BruteForce::Data brute = prepared<BruteForce>(scene.tree);
-    const RecursiveDirection::Data recursive = prepared<RecursiveDirection>(scene.tree);
-    LeafLog brute_log, brute_any_log, recursive_log;
+    const auto recursive = prepared<RecursiveDirection>(scene.tree);
+    VisitLog recursive_log;
     Reference r;
-    r.closest = run<BruteForce, Query::closest_hit>(scene, brute, ray, brute_log);
-    r.any = run<BruteForce, Query::any_hit>(scene, brute, ray, brute_any_log).found();
-    run<RecursiveDirection, Query::closest_hit>(scene, recursive, ray, recursive_log);
+    r.closest = testkit::brute_force(scene.triangles, ray);
+    r.any = testkit::brute_force(scene.triangles, ray, Query::any_hit).found();
+    run<RecursiveDirection, Query::closest_hit>(scene, recursive.data, ray, recursive_log);
     r.leaves = std::move(recursive_log.visited);
     return r;
 }
@@ -254,7 +199,7 @@ Reference reference(const TestScene& scene, const Ray& ray) {
 template <class V>
 bool check_ray(const TestScene& scene, const typename V::Data& data, const Ray& ray, const Reference& ref,
                Totals& totals) {
-    LeafLog log, any_log;
+    VisitLog log, any_log;
     const Hit got = run<V, Query::closest_hit>(scene, data, ray, log);
     const Hit got_any = run<V, Query::any_hit>(scene, data, ray, any_log);
 
@@ -267,9 +212,8 @@ bool check_ray(const TestScene& scene, const typename V::Data& data, const Ray& 
     const bool ok = bits(got.t) == bits(ref.closest.t) && got.prim == ref.closest.prim && got_any.found() == ref.any &&
                     within_bounds(log) && within_bounds(any_log) && log.visited == ref.leaves;
     if (!ok && ++totals.failures <= 3) {
-        ADD_FAILURE() << V::name << " on " << scene.name << ", ray " << describe(ray) << "\n  closest: got t=" << got.t
-                      << " prim=" << got.prim << ", brute force t=" << ref.closest.t << " prim=" << ref.closest.prim
-                      << "\n  any: got " << got_any.found() << ", brute force " << ref.any << "\n  steps "
+        ADD_FAILURE() << V::name << " on " << scene.name << ", ray " << describe(ray) << "\n  closest: got "
+                      << describe(got) << ", brute force " << describe(ref.closest) << "\n  any: got " << got_any.found() << ", brute force " << ref.any << "\n  steps "
                       << log.steps() << " (any-hit " << any_log.steps() << "), restarts " << log.restarts
                       << ", leaves " << log.leaves << ", max_steps " << V::max_steps(data) << ", nodes " << nodes
                       << ", depth " << depth << "\n  leaves " << log.visited.size() << " vs recursive "
@@ -284,9 +228,9 @@ void check_all(const TestScene& scene, const std::vector<Ray>& rays) {
     refs.reserve(rays.size());
     for (const Ray& ray : rays) refs.push_back(reference(scene, ray));
     for_each_type(StacklessVariants{}, [&]<class V>() {
-        const typename V::Data data = prepared<V>(scene.tree);
+        const auto p = prepared<V>(scene.tree);
         Totals totals;
-        for (std::size_t i = 0; i < rays.size(); ++i) check_ray<V>(scene, data, rays[i], refs[i], totals);
+        for (std::size_t i = 0; i < rays.size(); ++i) check_ray<V>(scene, p.data, rays[i], refs[i], totals);
         EXPECT_EQ(totals.failures, 0u) << V::name << " on " << scene.name << ": " << totals.failures << " of "
                                        << totals.rays << " rays wrong";
     });
@@ -383,12 +327,12 @@ void lattice_scene(TestScene& s) {
                      split(axis, 3.0f, level(axis + 1), level(axis + 1)));
     };
     std::vector<Triangle> tris;
-    Dyadic d(7);
+    Rng rng(7);
     for (int i = 0; i < 40; ++i) {
         // Lattice points inside, so that the triangles stay inside the scene box.
-        const Vec3 c{static_cast<float>(d.between(1, 3)), static_cast<float>(d.between(1, 3)),
-                     static_cast<float>(d.between(1, 3))};
-        const int kind = d.between(0, 3);
+        const Vec3 c{static_cast<float>(rng.between(1, 3)), static_cast<float>(rng.between(1, 3)),
+                     static_cast<float>(rng.between(1, 3))};
+        const int kind = rng.between(0, 3);
         Vec3 a = c, b = c;
         if (kind == 3) {  // a triangle with a vertex on the lattice point
             a = c + Vec3{0.5f, 0.25f, 0};
@@ -446,20 +390,19 @@ TEST(StacklessVariants, LatticeCornersExitEqualsEntry) {
 
 // Random built scenes on a dyadic grid; rays from grid points (many on split planes,
 // the builder's splits are at vertex coordinates) with small-integer directions.
-std::vector<Ray> random_rays(std::uint32_t seed, int count) {
-    Dyadic d(seed);
+std::vector<Ray> grid_rays(std::uint32_t seed, int count) {
+    Rng rng(seed);
     std::vector<Ray> rays;
-    const float zeros[] = {0.0f, -0.0f};
     while (static_cast<int>(rays.size()) < count) {
         Ray r;
-        r.org = d.point(-1, 9, 4);
+        for (int a = 0; a < 3; ++a) r.org[a] = rng.grid(-1, 9, 4);
         for (int k = 0; k < 3; ++k) {
-            const int c = d.between(-3, 3);
-            r.dir[k] = c == 0 ? zeros[d.between(0, 1)] : static_cast<float>(c) / static_cast<float>(d.between(1, 4));
+            const int c = rng.between(-3, 3);
+            r.dir[k] = c == 0 ? rng.signed_zero() : static_cast<float>(c) / static_cast<float>(rng.between(1, 4));
         }
         if (r.dir[0] == 0.0f && r.dir[1] == 0.0f && r.dir[2] == 0.0f) continue;
-        if (d.between(0, 3) == 0) r.tmin = d.grid(0, 2, 4);
-        if (d.between(0, 2) == 0) r.tmax = r.tmin + d.grid(0, 4, 4);
+        if (rng.between(0, 3) == 0) r.tmin = rng.grid(0, 2, 4);
+        if (rng.between(0, 2) == 0) r.tmax = r.tmin + rng.grid(0, 4, 4);
         rays.push_back(r);
     }
     return rays;
@@ -469,7 +412,7 @@ TEST(StacklessVariants, RandomBuiltScenes) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {
         TestScene s;
         make_built_scene(s, "random grid " + std::to_string(seed), random_grid_triangles(seed, 300));
-        check_all(s, random_rays(seed * 977u, 1500));
+        check_all(s, grid_rays(seed * 977u, 1500));
     }
 }
 
@@ -477,16 +420,11 @@ TEST(StacklessVariants, RandomBuiltScenes) {
 TEST(StacklessVariants, MalformedRaysMiss) {
     TestScene s;
     flat_cell_scene(s);
-    const std::vector<Ray> bad = {
-        {{kNaN, 1, 1}, {1, 0, 0}, 0, kInf}, {{1, 1, 1}, {kInf, 0, 0}, 0, kInf}, {{1, 1, 1}, {0, -0.0f, 0}, 0, kInf},
-        {{1, 1, 1}, {1, 0, 0}, -1, kInf},   {{1, 1, 1}, {1, 0, 0}, 2, 1},       {{1, 1, 1}, {1, 0, 0}, 0, kNaN},
-        {{1, 1, 1}, {kNaN, 1, 0}, 0, 5},
-    };
     for_each_type(StacklessVariants{}, [&]<class V>() {
-        const typename V::Data data = prepared<V>(s.tree);
-        for (const Ray& r : bad) {
-            LeafLog log;
-            const Hit h = run<V, Query::closest_hit>(s, data, r, log);
+        const auto p = prepared<V>(s.tree);
+        for (const Ray& r : testkit::malformed_rays()) {
+            VisitLog log;
+            const Hit h = run<V, Query::closest_hit>(s, p.data, r, log);
             EXPECT_FALSE(h.found()) << V::name << " " << describe(r);
             EXPECT_EQ(log.steps(), 0u) << V::name << " " << describe(r);
         }
@@ -500,11 +438,11 @@ TEST(StacklessVariants, MalformedRaysMiss) {
 
 template <class V>
 Totals totals_on(const TestScene& s, const std::vector<Ray>& rays) {
-    const typename V::Data data = prepared<V>(s.tree);
+    const auto p = prepared<V>(s.tree);
     Totals t;
     for (const Ray& r : rays) {
-        LeafLog log;
-        run<V, Query::closest_hit>(s, data, r, log);
+        VisitLog log;
+        run<V, Query::closest_hit>(s, p.data, r, log);
         t.stats.add(log);
         ++t.rays;
     }
@@ -575,7 +513,7 @@ TEST(StacklessVariants, MechanismsOnShallowFlatCells) {
 TEST(StacklessVariants, MechanismsOnRandomScene) {
     TestScene s;
     make_built_scene(s, "random grid 4", random_grid_triangles(4, 1000));
-    const std::vector<Ray> rays = random_rays(4, 1000);
+    const std::vector<Ray> rays = grid_rays(4, 1000);
     [&]<std::uint32_t... N>(std::integer_sequence<std::uint32_t, N...>) {
         (check_mechanisms<N + 1>(s, rays, true), ...);
     }(std::make_integer_sequence<std::uint32_t, 8>{});
@@ -593,11 +531,11 @@ TEST(StacklessVariants, RaysInsideAndAcrossFlatCellsTerminate) {
         {{0, 0, 0}, {1, 1, 1}, 0, kInf},        {{2, 2, 0}, {0, 0, 1}, 1, 1},
     };
     for_each_type(StacklessVariants{}, [&]<class V>() {
-        const typename V::Data data = prepared<V>(s.tree);
+        const auto p = prepared<V>(s.tree);
         for (const Ray& r : rays) {
-            LeafLog log;
-            run<V, Query::closest_hit>(s, data, r, log);
-            EXPECT_LE(log.steps(), V::max_steps(data)) << V::name << " " << describe(r);
+            VisitLog log;
+            run<V, Query::closest_hit>(s, p.data, r, log);
+            EXPECT_LE(log.steps(), V::max_steps(p.data)) << V::name << " " << describe(r);
         }
     });
     check_all(s, rays);

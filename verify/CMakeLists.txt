@@ -29,7 +29,7 @@ target_compile_options(kdtrav_oracle PRIVATE -Wall -Wextra)
 # The property checks shared by the tests, the fuzzers and `kdtrav verify`.
 add_library(kdtrav_verify STATIC properties.cpp scenes.cpp)
 target_include_directories(kdtrav_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_support kdtrav)
+target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_testkit kdtrav_support kdtrav)
 target_compile_options(kdtrav_verify PRIVATE -Wall -Wextra)
 
 if(NOT KDTRAV_TESTS)
@@ -48,10 +48,9 @@ set(KDTRAV_RC_PARAMS "max_success=3000 seed=20261213" CACHE STRING "RC_PARAMS fo
 
 function(kdtrav_verify_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE kdtrav_verify rapidcheck_gtest rapidcheck GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE kdtrav_verify kdtrav_testkit_gtest rapidcheck_gtest rapidcheck GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE KDTRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/variant_types.hpp
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=${KDTRAV_RC_PARAMS}")
 endfunction()
 

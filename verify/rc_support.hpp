@@ -11,14 +11,14 @@
 
 #include "kdtrav/registry.hpp"
 #include "properties.hpp"
-#include "support/variant_types.hpp"
+#include "testkit/variant_types.hpp"
 
 namespace kdtrav::verify {
 
-// The registry as typed-test parameters (tests/support/variant_types.hpp), so a typed
-// test runs for every registered variant, including the ones added after this file.
-using test::GTestTypes;
-using test::VariantTestName;
+// The registry as typed-test parameters (testkit/variant_types.hpp), so a typed test
+// runs for every registered variant, including the ones added after this file.
+using testkit::GTestTypes;
+using testkit::VariantTestName;
 
 // Runs a RapidCheck property inside the current GoogleTest test, with the number of
 // cases from RC_PARAMS (max_success) scaled by `share`: the expensive properties run
