@@ -28,7 +28,7 @@ if(KDTRAV_FUZZ)
   set(KDTRAV_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all)
   # Coverage instrumentation and sanitizers for the code under test, not just the
   # harness; every consumer then links the sanitizer runtimes.
-  foreach(lib kdtrav kdtrav_support kdtrav_oracle kdtrav_verify)
+  foreach(lib kdtrav kdtrav_support kdtrav_testkit kdtrav_oracle kdtrav_verify)
     if(TARGET ${lib})
       target_compile_options(${lib} PRIVATE -g -fsanitize=fuzzer-no-link ${KDTRAV_SANITIZE})
     endif()

@@ -7,6 +7,7 @@
 
 #include "fuzz_bytes.hpp"
 #include "properties.hpp"
+#include "testkit/describe.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace kdtrav;
@@ -14,20 +15,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t triangle_count = 1 + in.byte() % 16;
     const float scale = fuzz::scale_from(in.byte());
     std::vector<Triangle> triangles(triangle_count);
-    bool valid = true;
-    for (auto& t : triangles) {
-        t = {in.point() * scale, in.point() * scale, in.point() * scale};
-        for (const Vec3* v : {&t.v0, &t.v1, &t.v2})
-            for (int a = 0; a < 3; ++a) valid = valid && is_finite((*v)[a]) && abs((*v)[a]) <= kMaxCoordinate;
-    }
+    for (auto& t : triangles) t = {in.point() * scale, in.point() * scale, in.point() * scale};
     verify::Tally tally;
-    if (!valid) {
+    if (verify::first_invalid_triangle(triangles) >= 0) {
         verify::check_bad_triangles(triangles, tally);
     } else {
         const verify::Checker<> checker(triangles);
         if (!checker.built()) {
             std::fprintf(stderr, "build failed on valid triangles: %s\n%s\n", checker.build_error().c_str(),
-                         verify::describe(triangles).c_str());
+                         testkit::describe(triangles).c_str());
             std::abort();
         }
         checker.check_tree(tally);
@@ -38,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
     }
     if (!tally.ok()) {
-        std::fprintf(stderr, "contract violation on scene %s\n%s", verify::describe(triangles).c_str(),
+        std::fprintf(stderr, "contract violation on scene %s\n%s", testkit::describe(triangles).c_str(),
                      tally.summary().c_str());
         std::abort();
     }

@@ -16,14 +16,18 @@
 #include <ostream>
 #include <vector>
 
+#include "default_scene.hpp"  // support::uv_sphere
 #include "kdtrav/kdtrav.hpp"
 #include "properties.hpp"
 #include "scenes.hpp"
+#include "testkit/describe.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/scenes.hpp"
 
 namespace kdtrav {
 // How RapidCheck prints counterexamples: as the C++ reproducer.
-inline void showValue(const Triangle& t, std::ostream& os) { os << verify::describe(t); }
-inline void showValue(const Ray& r, std::ostream& os) { os << verify::describe(r); }
+inline void showValue(const Triangle& t, std::ostream& os) { os << testkit::describe(t); }
+inline void showValue(const Ray& r, std::ostream& os) { os << testkit::describe(r); }
 }  // namespace kdtrav
 
 namespace kdtrav::verify::gen {
@@ -83,7 +87,7 @@ inline rc::Gen<std::vector<Triangle>> part() {
     auto single = g::map(triangle(), [](Triangle t) { return std::vector<Triangle>{t}; });
     auto box = g::apply(
         [](Vec3 a, Vec3 b) {
-            return closed_box(min(a, b), max(a, b));  // may be flat: a flat closed box
+            return testkit::closed_box(min(a, b), max(a, b));  // may be flat: a flat closed box
         },
         grid_point(), grid_point());
     // Coplanar stack: several triangles in one axis plane.
@@ -214,26 +218,11 @@ inline rc::Gen<Ray> ray(const std::vector<Triangle>& s) {
         od, bound, bound, scene_point(s), scene_point(s));
 }
 
-// Malformed rays: NaN and inf components, zero directions of either sign, tmin > tmax,
-// negative or NaN tmin, NaN tmax.
+// Malformed rays: a generated ray with one of the test kit's malformations (NaN and inf
+// components, zero directions of either sign, tmin > tmax, negative or NaN tmin, NaN tmax).
 inline rc::Gen<Ray> bad_ray(const std::vector<Triangle>& s) {
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    return g::apply(
-        [nan](Ray r, int how, int axis) {
-            switch (how) {
-                case 0: r.org[axis] = nan; break;
-                case 1: r.org[axis] = axis == 1 ? -kInf : kInf; break;
-                case 2: r.dir[axis] = nan; break;
-                case 3: r.dir[axis] = kInf; break;
-                case 4: r.dir = {axis == 0 ? -0.0f : 0.0f, axis == 1 ? -0.0f : 0.0f, 0.0f}; break;
-                case 5: r.tmin = 2.0f, r.tmax = 1.0f; break;
-                case 6: r.tmin = -1.0f; break;
-                case 7: r.tmin = nan; break;
-                default: r.tmax = nan; break;
-            }
-            return r;
-        },
-        ray(s), g::inRange(0, 9), g::inRange(0, 3));
+    return g::apply([](Ray r, std::size_t kind) { return testkit::malformed(r, kind); }, ray(s),
+                    g::inRange<std::size_t>(0, testkit::kMalformations));
 }
 
 // A closed mesh for W: a box or a tessellated sphere, sometimes far from the origin,
@@ -256,7 +245,7 @@ inline rc::Gen<ClosedCase> closed_case(bool extreme = false) {
             const float r = rscale * std::max({abs(c[0]), abs(c[1]), abs(c[2]), 1.0f}) * 0x1p-8f;
             const Vec3 in{c[0] + r * static_cast<float>(fx) * 0.004f, c[1] + r * static_cast<float>(fy) * 0.004f,
                           c[2] + r * static_cast<float>(fz) * 0.004f};
-            return ClosedCase{closed_sphere(c, r, slices, stacks), in};
+            return ClosedCase{support::uv_sphere(c, r, slices, stacks), in};
         },
         center, g::inRange(3, 24), g::inRange(2, 16), g::resize(100, g::inRange(-100, 101)),
         g::resize(100, g::inRange(-100, 101)), g::resize(100, g::inRange(-100, 101)), radius_scale);
@@ -266,7 +255,7 @@ inline rc::Gen<ClosedCase> closed_case(bool extreme = false) {
             const Vec3 lo = min(a, b) * scale, hi = (max(a, b) + Vec3{0.25f, 0.25f, 0.25f}) * scale;
             Vec3 in;
             for (int k = 0; k < 3; ++k) in[k] = lo[k] + (hi[k] - lo[k]) * (0.5f + 0.4f * frac[k] / 2.0f);
-            return ClosedCase{closed_box(lo, hi), in};
+            return ClosedCase{testkit::closed_box(lo, hi), in};
         },
         grid_point(), grid_point(), grid_point(), box_scale);
     return g::weightedOneOf<ClosedCase>({{3, sphere}, {1, box}});

@@ -7,10 +7,16 @@
 #include <unordered_map>
 
 #include "oracle/oracle.hpp"
+#include "testkit/describe.hpp"
+#include "testkit/reference.hpp"
+#include "testkit/trees.hpp"
 
 namespace kdtrav::verify {
 
 using namespace kdtrav::detail;
+using testkit::describe;
+using testkit::same_bits;
+using testkit::same_hit;
 
 using oracle::Interval;
 using oracle::Rational;
@@ -68,69 +74,18 @@ std::string Tally::summary() const {
 }
 
 // ---------------------------------------------------------------------------------
-// Reproducers.
-
-namespace {
-
-std::string hexfloat(float x) {
-    if (x != x) return "NAN";
-    if (x == std::numeric_limits<float>::infinity()) return "INFINITY";
-    if (x == -std::numeric_limits<float>::infinity()) return "-INFINITY";
-    char buffer[48];
-    std::snprintf(buffer, sizeof buffer, "%af", static_cast<double>(x));
-    return buffer;
-}
-
-std::string vec(Vec3 v) { return "{" + hexfloat(v[0]) + ", " + hexfloat(v[1]) + ", " + hexfloat(v[2]) + "}"; }
-
-bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
-
-bool same_hit(const Hit& a, const Hit& b) {
-    return a.prim == b.prim && same_bits(a.t, b.t) && same_bits(a.u, b.u) && same_bits(a.v, b.v);
-}
-
-std::string hit_text(const Hit& h) {
-    if (!h.found()) return "miss (t=" + hexfloat(h.t) + ")";
-    return "prim " + std::to_string(h.prim) + " t=" + oracle::to_string(h.t);
-}
-
-}  // namespace
-
-std::string describe(const Ray& r) {
-    return "Ray{" + vec(r.org) + ", " + vec(r.dir) + ", " + hexfloat(r.tmin) + ", " + hexfloat(r.tmax) + "}";
-}
-
-std::string describe(const Triangle& t) { return "Triangle{" + vec(t.v0) + ", " + vec(t.v1) + ", " + vec(t.v2) + "}"; }
-
-std::string describe(std::span<const Triangle> triangles) {
-    std::string s = "{";
-    for (std::size_t i = 0; i < triangles.size(); ++i) s += (i ? ",\n " : "") + describe(triangles[i]);
-    return s + "}";
-}
-
-// ---------------------------------------------------------------------------------
 // The tree as the oracle sees it.
 
 TreeContext::TreeContext(std::span<const Triangle> triangles, const TreeView& tree)
-    : triangles_(triangles), tree_(tree), cells_(tree.nodes.size()), sorted_refs_(tree.nodes.size()) {
-    if (tree.nodes.empty()) return;
-    // Depth-first: the left child of node i is i + 1, so a stack of pending right
-    // children with their cells visits every node once.
-    cells_[0] = tree.bounds;
+    : triangles_(triangles), tree_(tree), sorted_refs_(tree.nodes.size()) {
+    for (const testkit::NodeCell& c : testkit::node_cells(tree)) cells_.push_back(c.cell);
     for (std::uint32_t i = 0; i < tree.nodes.size(); ++i) {
         const Node& n = tree.nodes[i];
-        if (n.is_leaf()) {
-            auto& refs = sorted_refs_[i];
-            refs.assign(tree.references.begin() + n.first_reference(),
-                        tree.references.begin() + n.first_reference() + n.reference_count());
-            std::sort(refs.begin(), refs.end());
-            continue;
-        }
-        Box left = cells_[i], right = cells_[i];
-        left.hi[n.axis()] = n.split();
-        right.lo[n.axis()] = n.split();
-        cells_[i + 1] = left;
-        cells_[n.right_child()] = right;
+        if (!n.is_leaf()) continue;
+        auto& refs = sorted_refs_[i];
+        refs.assign(tree.references.begin() + n.first_reference(),
+                    tree.references.begin() + n.first_reference() + n.reference_count());
+        std::sort(refs.begin(), refs.end());
     }
 }
 
@@ -141,35 +96,16 @@ bool TreeContext::references(std::uint32_t leaf, std::uint32_t prim) const {
     return std::binary_search(refs.begin(), refs.end(), prim);
 }
 
-namespace {
-
-bool boxes_overlap(const Box& a, const Box& b) {
-    for (int k = 0; k < 3; ++k)
-        if (a.hi[k] < b.lo[k] || b.hi[k] < a.lo[k]) return false;
-    return true;
-}
-
-Box bounds_of(const Triangle& t) {
-    Box b;
-    b.extend(t.v0);
-    b.extend(t.v1);
-    b.extend(t.v2);
-    return b;
-}
-
-}  // namespace
-
 void TreeContext::check_references(Tally& tally) const {
     if (tree_.nodes.empty()) return;
     std::vector<std::uint32_t> stack;
     for (std::uint32_t prim = 0; prim < triangles_.size(); ++prim) {
         const Triangle& tri = triangles_[prim];
-        const Box box = bounds_of(tri);
         stack.assign(1, 0);
         while (!stack.empty()) {
             const std::uint32_t i = stack.back();
             stack.pop_back();
-            if (!boxes_overlap(box, cells_[i])) continue;
+            if (!testkit::bbox_touches(tri, cells_[i])) continue;
             const Node& n = tree_.nodes[i];
             if (!n.is_leaf()) {
                 stack.push_back(n.right_child());
@@ -180,7 +116,7 @@ void TreeContext::check_references(Tally& tally) const {
             if (references(i, prim) || !oracle::touches(tri, cells_[i])) continue;
             const Box& c = cells_[i];
             tally.violate(Property::RC, "builder",
-                          "leaf " + std::to_string(i) + " (cell lo " + vec(c.lo) + " hi " + vec(c.hi) +
+                          "leaf " + std::to_string(i) + " (cell lo " + describe(c.lo) + " hi " + describe(c.hi) +
                               ") does not reference triangle " + std::to_string(prim) + " " + describe(tri) +
                               ", which touches the closed cell");
         }
@@ -260,11 +196,7 @@ RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside
     memo_->tree = &tree;
     memo_->ray = ray;
     // Brute force: the same float test and tie-break as every variant's intersector.
-    brute_closest_ = initial_hit(ray);
-    if (well_formed_) {
-        const auto test = TriangleIntersector(tree.triangles()).for_ray(ray);
-        for (std::uint32_t prim = 0; prim < tree.triangles().size(); ++prim) test(prim, ray.tmin, brute_closest_);
-    }
+    brute_closest_ = testkit::brute_force(tree.triangles(), ray);
 }
 
 RayContext::~RayContext() = default;
@@ -290,11 +222,7 @@ struct Judge {
     }
 
     // The float test of one primitive against the whole ray interval.
-    Hit float_test(std::uint32_t prim) const {
-        Hit h = initial_hit(ray());
-        TriangleIntersector(tree.triangles()).for_ray(ray())(prim, ray().tmin, h);
-        return h;
-    }
+    Hit float_test(std::uint32_t prim) const { return testkit::triangle_hit(tree.triangles(), prim, ray()); }
 
     void bad_ray() {
         if (!mask.has(Property::BR)) return;
@@ -303,7 +231,7 @@ struct Judge {
             if (q->aborted || q->hit.found() || !same_bits(q->hit.t, ray().tmax))
                 tally.violate(Property::BR, run.name,
                               where(q == &run.closest ? "closest" : "any") + ": malformed ray answered " +
-                                  hit_text(q->hit) + (q->aborted ? " (step guard)" : ""));
+                                  describe(q->hit) + (q->aborted ? " (step guard)" : ""));
         }
     }
 
@@ -377,7 +305,7 @@ struct Judge {
         for (std::size_t i = 0; i < q.leaves.size() && i < 24; ++i) leaves += " " + std::to_string(q.leaves[i]);
         if (q.leaves.size() > 24) leaves += " ...";
         tally.violate(Property::SC, run.name,
-                      where(query) + ": answer " + hit_text(q.hit) + "; segment parameters " +
+                      where(query) + ": answer " + describe(q.hit) + "; segment parameters " +
                           (from_covered ? "(" : "[") + oracle::to_string(from) + ", " + oracle::to_string(to) +
                           (to_covered ? ")" : "]") + " lie in no visited leaf cell; leaves visited:" + leaves);
     }
@@ -399,7 +327,7 @@ struct Judge {
             const std::uint32_t prim = touched[k];
             const auto contact = oracle::first_contact(memo.segment(t_stop), tree.triangles()[prim]);
             tally.violate(Property::PC, run.name,
-                          where(query) + ": answer " + hit_text(q.hit) + "; triangle " + std::to_string(prim) +
+                          where(query) + ": answer " + describe(q.hit) + "; triangle " + std::to_string(prim) +
                               " " + describe(tree.triangles()[prim]) + " touches the segment at t = " +
                               (contact ? oracle::to_string(*contact) : "?") + " but was never tested");
             return;
@@ -423,7 +351,7 @@ struct Judge {
             return;
         }
         tally.violate(Property::D, run.name,
-                      where("closest") + ": answer " + hit_text(r) + ", brute force " + hit_text(b) +
+                      where("closest") + ": answer " + describe(r) + ", brute force " + describe(b) +
                           (genuine ? "" : " (the answer is not the float test's hit)") +
                           (b.found() && order_ok ? "; the exact segment touches the brute-force winner" : ""));
     }
@@ -434,19 +362,19 @@ struct Judge {
         const Hit& a = run.any.hit;
         const Hit& c = run.closest.hit;
         if (a.found() && !(a.prim < tree.triangles().size() && same_hit(float_test(a.prim), a))) {
-            tally.violate(Property::AH, run.name, where("any") + ": answer " + hit_text(a) +
+            tally.violate(Property::AH, run.name, where("any") + ": answer " + describe(a) +
                                                       " is not the float test's hit of that triangle");
             return;
         }
         if (!a.found() && !same_bits(a.t, ray().tmax)) {
-            tally.violate(Property::AH, run.name, where("any") + ": a miss must report t = tmax, got " + hit_text(a));
+            tally.violate(Property::AH, run.name, where("any") + ": a miss must report t = tmax, got " + describe(a));
             return;
         }
         if (a.found() == c.found()) return;
         const Hit& found = a.found() ? a : c;
         if (found.prim < tree.triangles().size() && !memo.touches(found.prim, ray().tmax)) return;
         tally.violate(Property::AH, run.name,
-                      where("any") + ": any-hit " + hit_text(a) + " but closest-hit " + hit_text(c));
+                      where("any") + ": any-hit " + describe(a) + " but closest-hit " + describe(c));
     }
 
     void watertight() {
@@ -457,7 +385,7 @@ struct Judge {
                 tally.violate(Property::W, run.name,
                               where(q == &run.closest ? "closest" : "any") +
                                   ": a ray from inside a closed mesh missed (brute force " +
-                                  hit_text(context.brute_closest()) + ")");
+                                  describe(context.brute_closest()) + ")");
         }
     }
 
@@ -490,13 +418,17 @@ void report_prepare_failure(const std::string& variant, Status status, Tally& ta
     tally.violate(Property::PR, variant, std::string("prepare() refused a built tree: ") + status_name(status));
 }
 
+std::int64_t first_invalid_triangle(std::span<const Triangle> triangles) {
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        for (const Vec3& v : {triangles[i].v0, triangles[i].v1, triangles[i].v2})
+            for (int a = 0; a < 3; ++a)
+                if (!is_finite(v[a]) || abs(v[a]) > kMaxCoordinate) return static_cast<std::int64_t>(i);
+    return -1;
+}
+
 void check_bad_triangles(std::span<const Triangle> triangles, Tally& tally) {
     tally.check(Property::BT);
-    std::int64_t first_bad = -1;
-    for (std::size_t i = 0; i < triangles.size() && first_bad < 0; ++i)
-        for (const Vec3* v : {&triangles[i].v0, &triangles[i].v1, &triangles[i].v2})
-            for (int a = 0; a < 3; ++a)
-                if (!is_finite((*v)[a]) || abs((*v)[a]) > kMaxCoordinate) first_bad = static_cast<std::int64_t>(i);
+    const std::int64_t first_bad = first_invalid_triangle(triangles);
     std::vector<std::byte> arena(required_bytes(triangles.size(), {}));
     const BuildResult r = build(triangles, arena);
     if (first_bad < 0) {

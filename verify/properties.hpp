@@ -224,6 +224,10 @@ void report_prepare_failure(const std::string& variant, Status status, Tally& ta
 // BT: builds `triangles` (some may be invalid) and checks the builder's verdict.
 void check_bad_triangles(std::span<const Triangle> triangles, Tally& tally);
 
+// The index of the first triangle build() must refuse (a vertex coordinate NaN, infinite
+// or beyond kMaxCoordinate), or -1 when it must accept them all.
+std::int64_t first_invalid_triangle(std::span<const Triangle> triangles);
+
 // ---------------------------------------------------------------------------------
 // All variants of a list at once.
 
@@ -322,10 +326,5 @@ private:
     std::unique_ptr<TreeContext> tree_;
     std::unique_ptr<PreparedList<List>> prepared_;
 };
-
-// Reproducers: C++ initialisers with hexfloats, which compile back to the same bits.
-std::string describe(const Ray& ray);
-std::string describe(const Triangle& tri);
-std::string describe(std::span<const Triangle> triangles);
 
 }  // namespace kdtrav::verify

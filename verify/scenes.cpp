@@ -1,52 +1,12 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "scenes.hpp"
-
-#include <cmath>
 
 #include "oracle/oracle.hpp"
 
 namespace kdtrav::verify {
 
-std::vector<Triangle> closed_box(Vec3 lo, Vec3 hi) {
-    // Corner k has x from bit 0, y from bit 1, z from bit 2.
-    Vec3 c[8];
-    for (int k = 0; k < 8; ++k) c[k] = {(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]};
-    // Each face as a quad, counter-clockwise seen from outside.
-    const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-    std::vector<Triangle> out;
-    for (const auto& f : faces) {
-        out.push_back({c[f[0]], c[f[1]], c[f[2]]});
-        out.push_back({c[f[0]], c[f[2]], c[f[3]]});
-    }
-    return out;
-}
-
-std::vector<Triangle> closed_sphere(Vec3 center, float radius, int slices, int stacks) {
-    const double pi = 3.14159265358979323846;
-    std::vector<Vec3> ring_vertices;  // (stacks - 1) rings of `slices` vertices
-    for (int s = 1; s < stacks; ++s) {
-        const double theta = pi * s / stacks;
-        for (int k = 0; k < slices; ++k) {
-            const double phi = 2.0 * pi * k / slices;
-            ring_vertices.push_back({static_cast<float>(center[0] + radius * std::sin(theta) * std::cos(phi)),
-                                     static_cast<float>(center[1] + radius * std::sin(theta) * std::sin(phi)),
-                                     static_cast<float>(center[2] + radius * std::cos(theta))});
-        }
-    }
-    const Vec3 north{center[0], center[1], center[2] + radius};
-    const Vec3 south{center[0], center[1], center[2] - radius};
-    auto at = [&](int ring, int k) { return ring_vertices[ring * slices + (k % slices)]; };
-    std::vector<Triangle> out;
-    for (int k = 0; k < slices; ++k) {
-        out.push_back({north, at(0, k), at(0, k + 1)});
-        out.push_back({south, at(stacks - 2, k + 1), at(stacks - 2, k)});
-    }
-    for (int r = 0; r + 1 < stacks - 1; ++r)
-        for (int k = 0; k < slices; ++k) {
-            out.push_back({at(r, k), at(r + 1, k), at(r + 1, k + 1)});
-            out.push_back({at(r, k), at(r + 1, k + 1), at(r, k + 1)});
-        }
-    return out;
-}
+using testkit::closed_box;
+using testkit::NamedScene;
 
 bool strictly_inside(const std::vector<Triangle>& mesh, Vec3 p) {
     int sign = 0;

@@ -1,8 +1,8 @@
 // Named regression cases: every counterexample the properties ever found, as data.
 //
 // Each case is checked two ways: every variant of the registry must pass every
-// property on it, and the broken variant that produced it (verify/teeth/) must still be
-// caught by it.
+// property on it, and the broken variant that produced it (testkit/broken_variants.hpp)
+// must still be caught by it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,10 +10,13 @@
 
 #include "properties.hpp"
 #include "scenes.hpp"
-#include "teeth/broken_variants.hpp"
+#include "testkit/broken_variants.hpp"
 
 namespace kdtrav::verify {
 namespace {
+
+namespace teeth = testkit::teeth;
+using testkit::closed_box;
 
 struct Case {
     std::vector<Triangle> triangles;

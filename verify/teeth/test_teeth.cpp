@@ -1,6 +1,7 @@
-// The teeth: the properties must catch every deliberately broken variant. Each test
-// runs the same RapidCheck property the real variants pass and expects a failure; it
-// prints the shrunk counterexample (which verify/regressions/ keeps as a named case).
+// The teeth: the properties must catch every deliberately broken variant of the test kit
+// (testkit/broken_variants.hpp). Each test runs the same RapidCheck property the real
+// variants pass and expects a failure; it prints the shrunk counterexample (which
+// verify/regressions/ keeps as a named case).
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 
@@ -8,12 +9,12 @@
 
 #include "generators.hpp"
 #include "rc_support.hpp"
-#include "teeth/broken_variants.hpp"
+#include "testkit/broken_variants.hpp"
 
 namespace kdtrav::verify {
 namespace {
 
-using Broken = GTestTypes<teeth::BrokenVariants>::type;
+using Broken = GTestTypes<testkit::teeth::BrokenVariants>::type;
 
 template <class V>
 class Teeth : public ::testing::Test {};
