@@ -197,8 +197,7 @@ bool write_csv(const std::string& path, const std::vector<Row>& rows) {
 }
 
 support::Mesh load(const std::string& path) {
-    if (path == "@default") return support::default_scene();
-    support::MeshLoadResult loaded = support::load_mesh(path);
+    support::MeshLoadResult loaded = support::load_mesh_or_default(path);
     if (!loaded.ok) {
         std::cerr << "short_stack_sweep: " << loaded.error.message << "\n";
         std::exit(1);
