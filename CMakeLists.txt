@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
 include(lib/version.cmake)  # KDTRAV_VERSION, the one place the version is written
 project(kdtrav VERSION ${KDTRAV_VERSION} LANGUAGES CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Programs and scripts that produce docs/results.md. They drive the `kdtrav` tool and
 # use the library; the tool never uses bench/ (its Embree peer is in tools/peer/).
 # Added from the top-level CMakeLists.txt with KDTRAV_TOOLS.

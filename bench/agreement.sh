@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Agreement on a real mesh, end to end through `kdtrav trace` hit files:
 #   brute-force == recursive-direction on SMALL random rays (brute force is O(N) a ray),
 #   every registered variant == recursive-direction on BIG random rays.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The measurements behind docs/results.md: every registered variant on the Stanford
 # dragon, the bunny and the default scene with primary and random rays, against Embree
 # 3 in the same runs; build times (sweep, binned, Embree); the short-stack sweep of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // short_stack_sweep: measures Horn et al.'s claim that "the algorithm with short stack
 // visits fewer than 3% more nodes than the one with unlimited stack" (Horn, Sugerman,
 // Houston, Hanrahan, "Interactive k-D Tree GPU Raytracing", I3D 2007, section 4.2, as

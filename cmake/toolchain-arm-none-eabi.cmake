@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross toolchain for bare-metal Cortex-M with Debian's arm-none-eabi GCC 12 and newlib.
 #
 #   cmake -S firmware -B build-arm -G Ninja \

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # kdtrav on a microcontroller: cross-compiles the library for Cortex-M and runs an
 # on-target test under QEMU (docs/firmware.md).
 #

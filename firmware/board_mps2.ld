@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* ARM MPS2 FPGA images as QEMU models them: mps2-an386 (Cortex-M4F) and mps2-an385
  * (Cortex-M3). The core boots from the vector table at address 0 (SSRAM1); SSRAM2/3
  * is the data RAM. Only the memory map is board-specific; sections.ld does the rest. */

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The cheap heap check: no object or archive member given may reference an allocator,
 # operator new/delete or the exception runtime (which allocates its exception objects).
 # It needs no libc and no link, so it also covers library code an image might not pull

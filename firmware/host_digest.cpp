@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host half of the determinism check (docs/contract.md, determinism; docs/firmware.md): runs the scene,
 // build and rays of target_cases.hpp on the build machine, prints the digests, and with
 // `--header FILE` writes them as the golden_digest.hpp the target image is compiled

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A test runner for the target: no heap, no exceptions, no RTTI, no stdio.
 //
 //   MT_TEST(name) { MT_CHECK(expr); MT_CHECK_EQ(a, b); }

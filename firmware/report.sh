@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Code size and stack tables of the firmware build (ctest: firmware_report;
 # docs/firmware.md shows its output).
 #

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Sections common to every kdtrav board. A board file defines MEMORY {FLASH, RAM} and
  * __stack_size, then INCLUDEs this file (the linker finds it through -L).
  *

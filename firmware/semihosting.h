@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Raw ARM semihosting (ARM DUI 0471, "Semihosting operations"), shared by startup.c and
  * mini_test.hpp. A `bkpt 0xAB` with the operation in r0 and its argument in r1 traps
  * into the debugger, here QEMU with -semihosting-config enable=on. Nothing of newlib is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Reset and fault handling for the kdtrav test image on Cortex-M (ARMv7-M).
  *
  * Newlib's crt0 assumes a hosted loader; a Cortex-M core instead reads its initial

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The deterministic scene, rays and digests of the on-target test, shared by the
 // target image (target_test.cpp) and the host program that computes the golden digests
 // (host_digest.cpp). Both run exactly this code, so equal digests mean the library gave

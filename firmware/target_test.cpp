@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The on-target test (docs/firmware.md): builds a kd-tree on the Cortex-M in a static
 // arena, traces the rays of target_cases.hpp with every registered variant, and requires
 // every answer to equal (a) the brute-force reference computed here on the target and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fuzz harnesses (docs/verification.md, "Fuzzing"):
 #   differential  bytes -> scene + rays -> every variant -> every property (exact oracle)
 #   tree          bytes -> TreeView -> validate_tree -> trace every variant (SC, T, BR)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz harness (a), differential: bytes -> a small scene and rays -> build -> every
 // variant of the registry -> every property, judged by the exact oracle. Any violation
 // aborts with its report (libFuzzer saves the input).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading fuzzer bytes as structured values: every read succeeds (zeros once the input
 // is used up), so any byte string decodes to some scene, tree or ray.
 #pragma once

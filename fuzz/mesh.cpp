@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz harness (c): bytes -> the PLY, OBJ and STL parsers (support/mesh_io.cpp). They
 // must return a mesh or an error for any input, never crash, hang or read out of
 // bounds; a mesh they accept must build (or be rejected with a triangle index) without

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A main() for any compiler that replays fuzz inputs through LLVMFuzzerTestOneInput:
 // the files and directories named on the command line (directories recursively, in
 // sorted order). Each input is copied into a heap buffer of exactly its size so that a

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs a libFuzzer campaign for one harness (or all) for N seconds with -fork workers,
 # then merges the new inputs into a work corpus (not the committed seed corpus: copy
 # small, interesting ones into fuzz/corpus/<harness>/ by hand, and every crash into

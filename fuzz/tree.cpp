@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz harness (b): bytes -> a TreeView (nodes, references, bounds straight from the
 // bytes) -> validate_tree -> if accepted, prepare and trace every variant of the
 // registry on rays from the bytes. Nothing may crash, read out of bounds or hang, and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(kdtrav STATIC
   src/augmented_nodes.cpp
   src/binned.cpp

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The library's portability gate (docs/firmware.md, "What CI checks"):
 #
 #   a. host builds of lib/ with g++ and clang++-14, -Wall -Wextra -Werror -fno-exceptions

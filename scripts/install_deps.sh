@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages kdtrav needs. Usage: scripts/install_deps.sh run|verify|test
 #   run:    what building the library and the `kdtrav` tool needs (Embree for --peer, zlib
 #           for its PNG images)

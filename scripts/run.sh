@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job: installs what is needed, builds kdtrav, and runs `kdtrav` on the built-in
 # default scene: build statistics, rays per second, and the render kdtrav.png.
 # It installs only what the tool needs. `kdtrav verify` also needs the exact oracle

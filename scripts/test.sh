@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Every test: installs what is needed, checks the library's house rules (g++ and clang
 # -Werror, freestanding headers, Cortex-M4F cross build and on-target run under QEMU, no
 # heap), runs a short libFuzzer campaign (clang, ASan + UBSan), then builds in Release

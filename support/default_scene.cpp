@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The default scene: a room (floor and three walls) with spheres, a torus, boxes and a
 // coplanar stack, about 136k triangles. Each part is chosen for a case that breaks
 // kd-tree traversals:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The built-in default scene: procedural, deterministic (no randomness that depends on
 // the platform), at least 100k triangles, with what breaks ray tracers: large
 // axis-aligned walls and floor (flat cells, rays in split planes), closed curved meshes

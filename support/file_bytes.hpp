@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internal to the support library: whole-file reads and writes with messages that name
 // the file, and encodings independent of the host's byte order. Shared by the mesh,
 // ray-file and PNG code so that every file error reads the same way ("FILE: cannot

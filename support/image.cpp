@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A PNG writer over zlib (PNG specification, 2nd edition, W3C 2003). Each scanline is
 // filtered with the PNG filter that suits it best (section 12.8's heuristic: the
 // smallest sum of absolute filtered bytes, read as signed), then the whole is deflated:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An 8-bit RGB image and a PNG writer (rows filtered per PNG's adaptive heuristic, then
 // deflated by zlib).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Host-side meshes: triangles in file face order, polygons fan-triangulated as
 // (0,1,2), (0,2,3), ..., so that triangle i of a Mesh is the `prim` id i in hit files.
 #pragma once

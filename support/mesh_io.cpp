@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PLY, OBJ and STL readers. All are fuzzed (parse_ply / parse_obj / parse_stl over
 // arbitrary bytes), so every read is bounds-checked, every count from a file is checked
 // against the bytes that could hold it before anything is allocated from it, and every

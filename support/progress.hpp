@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A progress bar on stderr, shown only when stderr is a terminal (CI logs stay clean).
 #pragma once
 #include <chrono>

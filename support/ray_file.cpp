@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Batch ray and hit files: packed little-endian records, no header, so that a file is
 // a plain array another program can mmap or produce with a one-line numpy call.
 #include "ray_file.hpp"

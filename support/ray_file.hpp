@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Batch ray and hit files (docs/format.md):
 //   ray record: ox oy oz dx dy dz tmin tmax, float32 little-endian, 32 bytes
 //   hit record: t float32, prim uint32 (0xFFFFFFFF on a miss), little-endian, 8 bytes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A built scene on the host: the triangles, the arena the builder filled, and the tree.
 // Also prepared variants, owning their auxiliary memory.
 #pragma once

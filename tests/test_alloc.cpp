@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Zero heap allocations (docs/contract.md section 1): building runs in caller memory, and
 // traversal allocates nothing. Counted with tests/support/alloc_counter, which sees
 // operator new and (outside sanitizer builds) malloc and friends of this thread.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Builder invariants (docs/contract.md): valid trees, reference completeness
 // under the closed-cell rule decided exactly, exact arena accounting, input validation
 // with the primitive's index and reason, determinism, and graceful budget limits.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The default scene: size, determinism, finiteness, and the properties its parts exist
 // for (axis-aligned planar triangles, closed spheres with shared edges).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The PNG writer: the file is read back and decoded here (chunk CRCs with a bitwise
 // CRC-32, the zlib header, zlib's inflate, which checks the Adler-32 trailer, and an
 // un-filter written from the spec), then compared with the pixels; compression of flat

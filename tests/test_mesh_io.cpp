@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The PLY, OBJ and STL readers: round trips through files in every format, fan
 // triangulation order, both PLY byte orders, ascii and binary STL alike, every error
 // path with its message (file and line, or file and byte offset), absurd header counts,

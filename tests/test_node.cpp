@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The 8-byte node (docs/format.md): every field survives packing bit for bit, at
 // the limits of its bit width.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The progress bar stays silent when stderr is not a terminal (CI logs, pipes), and the
 // build-callback adapter tolerates a null context.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ray and hit files: exact round trips (every bit, including -0, inf and NaN payloads),
 // the little-endian packed layout, and the error messages.
 #include <gtest/gtest.h>

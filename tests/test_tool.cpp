@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The `kdtrav` command-line tool, run as a program: its output, files and exit status.
 //
 // The binary is found through KDTRAV_TOOL_PATH (set by tools/CMakeLists.txt), the

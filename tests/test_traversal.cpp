@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every registered variant against brute force (docs/contract.md, property D, and
 // T: step and stack bounds). The suites are typed tests over kdtrav::Variants, so a
 // variant added to the registry is tested here without touching this file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // validate_tree() is the gate in front of every traversal of untrusted bytes (images,
 // fuzzers): it must reject each way a tree can be malformed, and accept what the
 // builder makes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The auxiliary-data variants (ropes, rope-trees, backtrack, sparse-boxes) at their weak
 // spots, against brute force: rays through cell edges and vertices of a grid kd-tree split at
 // every integer, origins on faces and split planes, zero and -0 direction components, rays

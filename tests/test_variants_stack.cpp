@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stack-based variants at their weak spots (docs/variants/stack-based.md):
 // recursive-origin (embedded origins), recursive-havran (points within rounding error of
 // a plane), branchless (same visits as recursive-direction), and the two-value stack

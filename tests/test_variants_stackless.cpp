@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Weak-spot tests of the restart family (docs/variants/stackless.md): sequential,
 // pushdown, short-stack-restart, short-stack-pushdown and stack-spilling, the short
 // stacks with every N in 1..8.

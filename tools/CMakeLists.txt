@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The `kdtrav` command-line tool (host only; the standard library is allowed here).
 #
 # One file per subcommand (cmd_*.cpp, picked up by the glob, so a new command is a new

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Command-line parsing shared by every subcommand: a command declares its positionals
 // and options once (CommandSpec), which gives both the parser and the --help text.
 //

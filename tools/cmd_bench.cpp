@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav bench: build time and single-threaded traversal speed, the median of K runs,
 // with per-ray statistics from a separate, untimed pass (TraversalStats), and
 // optionally Embree 3 on the same rays in the same run. CPU time leads every figure: on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav build MESH: build a kd-tree and print the build time and tree statistics.
 #include <iostream>
 

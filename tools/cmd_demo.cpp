@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav (no arguments) and kdtrav demo: build the built-in default scene with a progress
 // bar, print the tree statistics, render it to kdtrav.png, draw the heat map of the
 // traversal work per pixel to kdtrav-cost.png, and report rays per second.

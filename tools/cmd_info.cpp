@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav info MESH: the tree's shape and memory, and what each variant adds to it.
 #include <iostream>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav rays MESH --kind primary|random -o RAYS.bin: ray files for `trace` and `bench`.
 #include <cmath>
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav render MESH -o FILE.png: an image of the mesh through the framing camera, shaded
 // as a surface or as a heat map of the traversal work per pixel.
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav trace MESH --rays RAYS.bin --out HITS.bin: batch tracing, one hit record per ray
 // in ray order (support/ray_file.hpp).
 #include <iostream>

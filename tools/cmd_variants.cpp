@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav variants: the registry's variant names, one a line.
 #include <iostream>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdtrav verify: random and adversarial rays on a real mesh, every answer judged by the
 // exact oracle against the robustness contract (docs/verification.md).
 #include <algorithm>

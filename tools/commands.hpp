@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The subcommands of `kdtrav`. Each lives in its own cmd_NAME.cpp and is listed once in
 // the dispatch table in main.cpp. A command returns its exit status, or throws
 // UsageError / Failure (errors.hpp); `args` are the arguments after the command name.

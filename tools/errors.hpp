@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The two ways a command fails, and the exit status each maps to. Commands throw; the
 // dispatcher in main.cpp catches, prints "kdtrav CMD: MESSAGE" and exits. Messages say
 // what is wrong and where (the option, the file, the line or byte offset).

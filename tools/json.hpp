@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A minimal streaming JSON writer for `kdtrav bench --json`: objects, arrays, strings,
 // numbers (non-finite numbers become null), booleans; indented two spaces.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `kdtrav`: the command-line tool. The dispatch table below is the one list of
 // subcommands; adding one is a new cmd_NAME.cpp, a declaration in commands.hpp and a row.
 #include <algorithm>

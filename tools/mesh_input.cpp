@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mesh_input.hpp"
 
 #include "default_scene.hpp"

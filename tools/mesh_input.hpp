@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene every command starts from: a mesh file (or the built-in default scene) and
 // a kd-tree built over it with the options the command line chose.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rendering a built scene with primary rays from a camera (`kdtrav` and `kdtrav render`):
 // the rays are traced once (timed), then shaded as a surface or as a heat map of the
 // traversal work behind every pixel.

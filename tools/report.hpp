@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The numbers that describe a built tree, printed by `kdtrav`, `build`, `info` and `bench`.
 #pragma once
 #include <cstdint>

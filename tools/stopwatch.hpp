@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wall-clock and process CPU time of a call. On a shared machine the wall time of a
 // single-threaded run includes time the process waited for a core; the CPU time does
 // not, so the bench reports both.

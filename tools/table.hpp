@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Aligned text tables and number formatting for the tool's reports.
 #pragma once
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tracing batches of rays with a variant chosen by name at run time: the one place
 // where the tool turns a name into a registry type (kdtrav::with_variant) and a
 // run-time query kind into the compile-time one.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exact verification (docs/verification.md): the exact oracle, the property checks of
 # the robustness contract (docs/robustness.md), RapidCheck properties, the bounded
 # exhaustive check, the teeth (deliberately broken variants) and regressions.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Line and branch coverage of lib/ by the verification suite (docs/verification.md).
 
 Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bounded exhaustive check (docs/verification.md): every ray of a small enumerated
 // domain against the fixed edge-case scenes (scenes.hpp), every variant, every query
 // property. Prints the domain size and the number of queries checked.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // RapidCheck generators biased to the coincidences that break kd-tree traversals
 // (docs/verification.md): coordinates on a small dyadic grid (so split planes pass through
 // vertices and ray origins), direction components 0 and -0, axis-aligned and coplanar

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Exact judgement of recorded traversals (properties.hpp).
 #include "properties.hpp"
 

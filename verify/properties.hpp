@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robustness contract (docs/contract.md) as executable checks, for any variant
 // of the registry and any built tree. The RapidCheck properties, the exhaustive check,
 // the fuzzers and `kdtrav verify` all call these.

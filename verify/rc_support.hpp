@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Glue between RapidCheck, GoogleTest and the variant registry, shared by the property
 // tests and the teeth.
 #pragma once

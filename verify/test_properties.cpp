@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robustness contract as RapidCheck properties, for every variant in the registry
 // (a typed test per variant) and for the builder. Cases per test: RC_PARAMS max_success
 // (set by ctest, verify/CMakeLists.txt) scaled by each property's share; each case is a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Worst-case stack use from GCC's call-graph files (TOOLCHAIN.md section 7).
 //
 //   stack_report [--budget BYTES] [--sizes NM_OUTPUT] [--strip TEXT]... [--root TEXT]...

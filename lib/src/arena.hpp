@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Carving typed arrays out of caller memory. Internal to the library.
 #pragma once
 #include <cstddef>

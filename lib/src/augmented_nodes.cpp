@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Builds the augmented nodes of augmented_nodes.hpp (node boxes and parent links every
 // k levels) into caller memory.
 #include "kdtrav/detail/augmented_nodes.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the builders of auxiliary data (ropes.cpp, rope_trees.cpp, augmented_nodes.cpp)
 // share: a walk over every node with its cell, rank directories, rope targets, and the
 // aligned start of caller memory. Internal to the library.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Primitives for the binned SAH (Hunt, Mark & Stoll 2006; min-max bins of Shevtsov,
 // Soupikov & Kapustin 2007): each pending node's triangles are a list of (triangle,
 // clipped bounds) records; planes are evaluated only at bin boundaries, so no list is

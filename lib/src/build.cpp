@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The public build entry points: input checks, arena sizing, and the choice of split
 // method. The depth-first driver is build_driver.hpp; the methods are event_sweep.cpp
 // (exact SAH) and binned.cpp (binned SAH).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The builder's driver, shared by every split method: a depth-first loop over a stack
 // of pending nodes that emits nodes in depth-first order, decides leaf or split by the
 // SAH, keeps every split within the reference and node budgets, and reports progress.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "kdtrav/detail/float_bounds.hpp"
 #include "clip.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Conservative bounds of a triangle clipped to a closed box ("perfect splits",
 // Havran 2001; Wald & Havran 2006 section 4.5). Internal to the library.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Primitives for the exact SAH sweep (Wald & Havran 2006, section 4.3): each pending
 // node's triangles are three per-axis lists of extent events, sorted once at the root
 // and then divided in linear time, with perfect splits. Internal to the library.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Builds the neighbor-link trees of rope_trees.hpp into caller memory: the links of
 // ropes.cpp, with each indirect link replaced by the face tree below its target.
 #include "kdtrav/detail/rope_trees.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Builds the neighbor links of ropes.hpp into caller memory.
 #include "kdtrav/detail/ropes.hpp"
 

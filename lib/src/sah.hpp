@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The surface area heuristic, shared by every split method. Internal to the library.
 #pragma once
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Validation and statistics of tree views. Both walk the tree depth-first with an
 // explicit stack of bounded size, so a hostile view (a fuzzer's, a corrupt image's)
 // can neither overflow memory nor loop: each step moves to a strictly larger index.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // See alloc_counter.hpp. Every replacement forwards to the glibc allocator proper
 // (__libc_malloc and friends, exported by glibc for exactly this purpose), so memory
 // from either side may be released by the other: a block that libc allocated before the

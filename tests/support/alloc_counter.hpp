@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counting heap allocations in tests (TOOLCHAIN.md section 7).
 //
 // alloc_counter.cpp replaces every global operator new and delete and interposes the C

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Embree 3 as a peer for `kdtrav bench --peer embree`: the same triangles and rays,
 // traced with rtcIntersect1 / rtcOccluded1, as a performance baseline (TOOLCHAIN.md
 // section 1). Embree headers stay inside embree_peer.cpp, so this header compiles with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The exact oracle (oracle.hpp). This is the only translation unit that includes CGAL:
 // each CGAL TU costs 10-20 s to compile on the project's machines (TOOLCHAIN.md 2).
 #include "oracle.hpp"

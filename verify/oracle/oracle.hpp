@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The exact oracle: geometry on the float inputs of a query, evaluated without rounding.
 //
 // Every float is a dyadic rational, so a ray parameter, a point o + t·d, a box face or a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Self-tests of the exact oracle on hand-computed cases, and cross-checks of its CGAL
 // answers against independent rational computations on random dyadic inputs.
 #include "oracle/oracle.hpp"

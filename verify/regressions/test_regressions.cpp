@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Named regression cases: every counterexample the properties ever found, as data.
 //
 // Each case is checked two ways: every variant of the registry must pass every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The teeth: the properties must catch every deliberately broken variant of the test kit
 // (testkit/broken_variants.hpp). Each test runs the same RapidCheck property the real
 // variants pass and expects a failure; it prints the shrunk counterexample (which

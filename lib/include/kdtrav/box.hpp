@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Axis-aligned box. Kd-tree cells are *closed* boxes: a point on a face belongs to the
 // cell (docs/contract.md). Zero-thickness ("flat") boxes are valid cells.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Building an SAH kd-tree over triangles inside caller memory.
 //
 // The default method is the O(N log N) event sweep of Wald and Havran, "On building

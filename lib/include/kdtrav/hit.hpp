@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The answer of a ray query. A miss has prim == kNoHit and t == the ray's tmax.
 #pragma once
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The 8-byte kd-tree node (Wald, Slusallek, Benthin, Wagner 2001; survey section 6.1,
 // Fig. 9b). docs/format.md documents the bit layout.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Observers see what a traversal does: the nodes it steps through, the leaves it visits
 // with their ray intervals, the primitives it hands to the leaf intersector, and the
 // events specific to some variants. Statistics and the verifier are observers; the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rays and their per-ray precomputation.
 #pragma once
 #include "kdtrav/detail/inline.hpp"

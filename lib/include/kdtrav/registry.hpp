@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The variant registry: the one list of traversal variants. Tests, the verifier, the
 // fuzzers, the benchmark and the `kdtrav` tool all enumerate it, so a variant added here
 // gets the whole battery of checks without further code.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Status values the library reports instead of throwing. Every fallible entry point
 // returns one of these; the `kdtrav` tool turns them into messages.
 #pragma once

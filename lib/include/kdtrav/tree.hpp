@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A read-only view of a kd-tree: the 8-byte nodes (root at index 0, depth-first order),
 // the primitive references the leaves point into, and the scene bounds the root cell
 // covers. Views point into memory owned by the caller (a build arena, an image in flash).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Triangles and the watertight ray/triangle test of Woop, Benthin and Wald,
 // "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013.
 //

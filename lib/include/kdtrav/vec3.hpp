@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Three-component single-precision vector. Components are stored in an array so that
 // kd-tree code can index them by split axis without branches.
 #pragma once

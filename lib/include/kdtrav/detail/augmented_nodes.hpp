@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Augmented nodes: closed cells and parent links for the nodes at depths 0, k, 2k, ...
 // With k = 1 every node is augmented: the parent links and node boxes of kd-backtrack
 // (Foley & Sugerman, "KD-tree acceleration structures for a GPU raytracer", Graphics

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Floating-point error bounds used by every traversal (docs/robustness.md derives them).
 //
 // All kd-tree decisions compare ray parameters t = (plane - org) * inv_dir computed in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // KDTRAV_INLINE marks the small functions of the traversal hot loop. GCC 12 otherwise
 // keeps cross_split and the ray precomputation as calls inside the loop (seen with
 // objdump), which costs more than the arithmetic they do.

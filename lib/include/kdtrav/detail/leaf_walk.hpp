@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The leaf-to-leaf walk shared by the auxiliary-data variants: ropes, rope-trees,
 // backtrack and sparse-boxes (docs/variants/auxiliary.md has the proofs in full).
 //

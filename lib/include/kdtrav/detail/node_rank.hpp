@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A rank directory over the nodes of a tree: which nodes carry a record in an auxiliary
 // array (leaves for neighbor links, augmented nodes for sparse boxes), and where it is.
 // One bit per node plus a 32-bit running count per 32 nodes, 0.25 bytes per node, so the

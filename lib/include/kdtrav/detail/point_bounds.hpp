@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Boxes that provably contain points of a ray, o + t * d, evaluated exactly for float t, o
 // and d, computed from the float evaluation fl(o + fl(t * d)). Variants that classify by
 // points (recursive-havran) compare these boxes with split planes, so every comparison is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine shared by the restart family of variants: sequential (Kaplan 1985;
 // kd-restart of Foley & Sugerman 2005), pushdown (kd-push-down, Horn et al. 2007),
 // short-stack-restart and short-stack-pushdown (Horn et al. 2007) and stack-spilling

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ray parameters the leaf walk (detail/leaf_walk.hpp) compares: a float t (tmin, tmax, a hit
 // distance) or the crossing of the ray with an axis-aligned plane, kept as (axis, plane)
 // so that two crossings of one plane are recognized as the same parameter.

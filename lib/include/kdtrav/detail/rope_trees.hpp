@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Neighbor-link trees ("rope trees"; Havran, Bittner, Zara, "Ray tracing with rope
 // trees", SCCG 1998; survey sections 3.3 and 3.4): the links of ropes.hpp, but where a
 // link would point to an inner node (an "indirect" link) it points to a 2D tree over the

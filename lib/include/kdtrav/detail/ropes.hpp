@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Neighbor links ("ropes") of a kd-tree: six links per leaf, one per face of its cell,
 // and the leaf's cell (MacDonald & Booth 1990; Havran, Bittner, Zara, "Ray tracing with
 // rope trees", SCCG 1998; Popov, Guenther, Seidel, Slusallek, "Stackless kd-tree

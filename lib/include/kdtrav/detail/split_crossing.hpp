@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The near/far classification at an inner node, shared by every variant that descends
 // a kd-tree. This is the one place that decides which children a ray segment touches.
 //

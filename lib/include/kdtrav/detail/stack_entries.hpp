@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a stack-based traversal keeps per pending far child: a policy, chosen by template
 // parameter, so the traversal loops are written once for both layouts.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What every stack traversal (detail/stack_traversal.hpp, branchless, recursive-havran) needs
 // before its first ray: nothing but the tree, and a stack of StackCapacity entries. The
 // pending entries are far children (or crossings) of distinct ancestors of the current

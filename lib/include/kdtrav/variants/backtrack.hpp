@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // backtrack: kd-backtrack (Foley & Sugerman, "KD-tree acceleration structures for a GPU
 // raytracer", Graphics Hardware 2005; survey section 5.1.1, Algorithm 3): every node has
 // its cell and a parent link. After a leaf, climb until the node's box contains the rest

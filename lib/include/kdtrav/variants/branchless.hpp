@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // branchless: the direction-based stack traversal without a branch on the near/far
 // decision (Hapala 2009, after Benthin 2006; survey section 5.5, Algorithm 5 and Table 2).
 // At each inner node both children are written to the stack and the stack pointer moves by

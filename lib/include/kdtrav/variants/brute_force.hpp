@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // brute-force: every primitive, no tree. The reference every variant is compared with:
 // it uses the same leaf intersector and tie-break, so on the same primitives the closest
 // hit is the same bits.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // pushdown: kd-push-down (Horn, Sugerman, Houston, Hanrahan, "Interactive k-D Tree GPU
 // Raytracing", I3D 2007, section 4.1; survey section 5.2, Algorithm 4). Like sequential
 // (kd-restart), every leaf after the first is located anew, but the walk starts at the

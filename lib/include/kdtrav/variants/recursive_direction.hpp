@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recursive-direction: the stack-based ("recursive") traversal with near/far children
 // chosen by the sign of the ray direction (Keller 1998, Wald 2004; survey section 3.2,
 // Algorithm 2 with the direction-based change of line 10). The reference variant: the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recursive-direction-2v: recursive-direction (Keller 1998, Wald 2004; survey section 3.2)
 // with two-value stack entries, the node and its exit distance (Zlatuska and Havran 2010,
 // survey section 5.4); the entry distance of a popped entry is recovered from the exit of the

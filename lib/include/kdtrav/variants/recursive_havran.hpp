@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recursive-havran: Havran's TA_B^rec (V. Havran, "Heuristic Ray Shooting Algorithms", PhD
 // thesis, Czech Technical University, 2000, appendix C; survey section 3.2). The stack holds
 // the ray's entry and exit *points* along with their distances, and an inner node is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recursive-origin: the stack-based traversal with near/far children chosen by the side of
 // the split plane the ray origin lies on (Jansen 1986, Arvo 1988; survey section 3.2,
 // Algorithm 2 and Table 1).

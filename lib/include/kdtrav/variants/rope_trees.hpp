@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rope-trees: neighbor links whose indirect links are replaced by 2D neighbor-link
 // trees over the face (Havran, Bittner, Zara, "Ray tracing with rope trees", SCCG 1998;
 // survey sections 3.3 and 3.4, case 2b). Data and exactly what a face tree is:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ropes: stackless traversal over neighbor links, six per leaf, pushed down as far as
 // they go, with the leaf cells stored (MacDonald & Booth 1990; Havran, Bittner, Zara
 // 1998; Popov et al., "Stackless kd-tree traversal for high performance GPU ray

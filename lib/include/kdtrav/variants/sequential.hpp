@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sequential: Kaplan's sequential traversal ("Space-tracing: a constant time ray
 // tracer", SIGGRAPH 1985 course notes; survey section 3.1, Algorithm 1), the algorithm
 // Foley and Sugerman ported to the GPU as kd-restart ("KD-tree acceleration structures

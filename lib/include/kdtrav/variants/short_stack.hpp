@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // short-stack-restart and short-stack-pushdown: the short stack of Horn, Sugerman,
 // Houston and Hanrahan, "Interactive k-D Tree GPU Raytracing", I3D 2007, section 4.2
 // (survey section 5.4). The recursive traversal with a stack of N entries

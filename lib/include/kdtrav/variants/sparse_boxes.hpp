@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sparse-boxes: kd-backtrack with cells and parent links only on the nodes at depths
 // 0, K, 2K, ... ("augmented" nodes; Havran & Bittner, "Ray tracing with sparse boxes",
 // SCCG 2007; survey section 5.1.2, Figure 6). The last augmented node passed on the way

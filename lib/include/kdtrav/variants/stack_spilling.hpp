@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // stack-spilling: Novak, "Stack spilling for kd-tree traversal" (2009; survey section
 // 5.4, Fig. 8). A short stack of N entries whose bottom entry, on overflow, is spilled
 // to a large stack instead of being dropped; when the short stack runs empty, pops
