@@ -41,8 +41,8 @@ bool compute(Result& r, bool& agree) {
     r.required = kdtrav::required_bytes(tris.size(), {});
     r.built = kdtrav::build(tris, g_arena);
     if (r.built.status != kdtrav::Status::ok) {
-        std::fprintf(stderr, "host_digest: build failed: %s (needs %zu bytes)\n",
-                     kdtrav::status_name(r.built.status), r.built.bytes_needed);
+        std::fprintf(stderr, "host_digest: build failed: %s (needs %zu bytes)\n", kdtrav::status_name(r.built.status),
+                     r.built.bytes_needed);
         return false;
     }
     const kdtrav::TreeView& tree = r.built.tree;
@@ -61,20 +61,21 @@ bool compute(Result& r, bool& agree) {
     agree = true;
     kdtrav::for_each_variant([&]<class V>() {
         std::size_t& bad = r.mismatches[v];
-        r.runs[v] = fw::run_variant<V>(tree, tris, rays, g_aux, [&](std::size_t i, const kdtrav::Hit& c,
-                                                                     const kdtrav::Hit& a) {
-            const kdtrav::Hit& e = expected[i];
-            if (fw::same_bits(c, e) && a.found() == e.found()) return;
-            if (++bad <= 3) {
-                const fw::Ray& ray = rays[i];
-                std::fprintf(stderr,
-                             "host_digest: %s ray %zu (org %a %a %a, dir %a %a %a, t %a..%a): closest t=%a prim=%d, "
-                             "any prim=%d, brute force t=%a prim=%d\n",
-                             V::name, i, double(ray.org[0]), double(ray.org[1]), double(ray.org[2]),
-                             double(ray.dir[0]), double(ray.dir[1]), double(ray.dir[2]), double(ray.tmin),
-                             double(ray.tmax), double(c.t), int(c.prim), int(a.prim), double(e.t), int(e.prim));
-            }
-        });
+        r.runs[v] =
+            fw::run_variant<V>(tree, tris, rays, g_aux, [&](std::size_t i, const kdtrav::Hit& c, const kdtrav::Hit& a) {
+                const kdtrav::Hit& e = expected[i];
+                if (fw::same_bits(c, e) && a.found() == e.found()) return;
+                if (++bad <= 3) {
+                    const fw::Ray& ray = rays[i];
+                    std::fprintf(
+                        stderr,
+                        "host_digest: %s ray %zu (org %a %a %a, dir %a %a %a, t %a..%a): closest t=%a prim=%d, "
+                        "any prim=%d, brute force t=%a prim=%d\n",
+                        V::name, i, double(ray.org[0]), double(ray.org[1]), double(ray.org[2]), double(ray.dir[0]),
+                        double(ray.dir[1]), double(ray.dir[2]), double(ray.tmin), double(ray.tmax), double(c.t),
+                        int(c.prim), int(a.prim), double(e.t), int(e.prim));
+                }
+            });
         agree = agree && r.runs[v].status == kdtrav::Status::ok && bad == 0;
         ++v;
     });

@@ -107,9 +107,9 @@ inline int run_all() {
 
 }  // namespace mt
 
-#define MT_TEST(name)                                          \
-    static void mt_body_##name();                              \
-    static mt::Test mt_test_##name{#name, &mt_body_##name};    \
+#define MT_TEST(name)                                               \
+    static void mt_body_##name();                                   \
+    static mt::Test mt_test_##name{#name, &mt_body_##name};         \
     static const mt::Registrar mt_registrar_##name{mt_test_##name}; \
     static void mt_body_##name()
 
@@ -117,16 +117,16 @@ inline int run_all() {
 #define MT_CHECK(expr) ((expr) ? true : (mt::report_failure(__FILE__, __LINE__, #expr), false))
 
 // As MT_CHECK, and prints both sides (integers) when they differ.
-#define MT_CHECK_EQ(a, b)                                                      \
-    do {                                                                       \
-        const auto mt_a_ = (a);                                                \
-        const auto mt_b_ = (b);                                                \
-        if (!(mt_a_ == mt_b_)) {                                               \
-            mt::report_failure(__FILE__, __LINE__, #a " == " #b);              \
-            mt::out("    left:  ");                                            \
-            mt::out_hex(static_cast<std::uint64_t>(mt_a_), 16);                \
-            mt::out("\n    right: ");                                          \
-            mt::out_hex(static_cast<std::uint64_t>(mt_b_), 16);                \
-            mt::out("\n");                                                     \
-        }                                                                      \
+#define MT_CHECK_EQ(a, b)                                         \
+    do {                                                          \
+        const auto mt_a_ = (a);                                   \
+        const auto mt_b_ = (b);                                   \
+        if (!(mt_a_ == mt_b_)) {                                  \
+            mt::report_failure(__FILE__, __LINE__, #a " == " #b); \
+            mt::out("    left:  ");                               \
+            mt::out_hex(static_cast<std::uint64_t>(mt_a_), 16);   \
+            mt::out("\n    right: ");                             \
+            mt::out_hex(static_cast<std::uint64_t>(mt_b_), 16);   \
+            mt::out("\n");                                        \
+        }                                                         \
     } while (0)

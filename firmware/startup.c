@@ -32,8 +32,7 @@ void fw_semihost_exit(int status) {
      * ADS_ApplicationExit (0x20026) with the subcode becomes QEMU's exit status. */
     const uint32_t block[2] = {0x20026u, (uint32_t)status};
     fw_semihost_call(FW_SYS_EXIT_EXTENDED, block);
-    for (;;) {
-    }
+    for (;;) {}
 }
 
 static void Fault_Handler(void) { fw_semihost_exit(FAULT_EXIT_STATUS); }
@@ -80,13 +79,29 @@ __attribute__((section(".isr_vector"), used)) void (*const fw_vector_table[16 + 
     Fault_Handler, /* MemManage */
     Fault_Handler, /* BusFault */
     Fault_Handler, /* UsageFault */
-    0, 0, 0, 0,
+    0,
+    0,
+    0,
+    0,
     Fault_Handler, /* SVCall */
     Fault_Handler, /* DebugMonitor */
     0,
     Fault_Handler, /* PendSV */
     Fault_Handler, /* SysTick */
-    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
-    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
-    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
 };

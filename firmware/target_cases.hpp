@@ -22,8 +22,8 @@ namespace fw {
 
 using kdtrav::Hit;
 using kdtrav::Ray;
-using kdtrav::Triangle;
 using kdtrav::TreeView;
+using kdtrav::Triangle;
 using kdtrav::Vec3;
 
 inline constexpr std::size_t kMaxTriangles = 512;
@@ -394,8 +394,8 @@ struct VariantRun {
     const char* name = "";
     kdtrav::Status status = kdtrav::Status::ok;  // of prepare()
     std::size_t aux_bytes = 0;
-    std::uint64_t closest_digest = 0;            // over the closest-hit answers
-    std::uint64_t any_digest = 0;                // over the any-hit answers
+    std::uint64_t closest_digest = 0;  // over the closest-hit answers
+    std::uint64_t any_digest = 0;      // over the any-hit answers
 };
 
 // Prepares variant V in `aux` and traces every ray as a closest-hit and an any-hit

@@ -132,7 +132,8 @@ MT_TEST(rays_match_host) {
     MT_CHECK_EQ(g.ray_count, fw::golden::ray_count);
     MT_CHECK_EQ(fw::rays_digest(rays()), fw::golden::rays);
     fw::Digest reference;
-    for (std::size_t i = 0; i < g.ray_count; ++i) reference.add(g_expected[i] = fw::reference_hit(triangles(), g_rays[i]));
+    for (std::size_t i = 0; i < g.ray_count; ++i)
+        reference.add(g_expected[i] = fw::reference_hit(triangles(), g_rays[i]));
     MT_CHECK_EQ(reference.value(), fw::golden::reference);
     info("rays", g.ray_count);
 }
@@ -146,21 +147,21 @@ MT_TEST(variants_agree_with_brute_force) {
         std::size_t closest_bad = 0, any_bad = 0;
         g.runs[v] = fw::run_variant<V>(g.built.tree, triangles(), rays(), g_aux,
                                        [&](std::size_t i, const kdtrav::Hit& c, const kdtrav::Hit& a) {
-            const kdtrav::Hit& e = g_expected[i];
-            const bool closest_ok = fw::same_bits(c, e), any_ok = a.found() == e.found();
-            closest_bad += !closest_ok;
-            any_bad += !any_ok;
-            if ((!closest_ok || !any_ok) && closest_bad + any_bad <= 5) {
-                mt::out("  mismatch ");
-                mt::out(V::name);
-                mt::out(" ray ");
-                mt::out_uint(i);
-                print_hit(": closest", c);
-                print_hit(", any", a);
-                print_hit(", brute force", e);
-                mt::out("\n");
-            }
-        });
+                                           const kdtrav::Hit& e = g_expected[i];
+                                           const bool closest_ok = fw::same_bits(c, e), any_ok = a.found() == e.found();
+                                           closest_bad += !closest_ok;
+                                           any_bad += !any_ok;
+                                           if ((!closest_ok || !any_ok) && closest_bad + any_bad <= 5) {
+                                               mt::out("  mismatch ");
+                                               mt::out(V::name);
+                                               mt::out(" ray ");
+                                               mt::out_uint(i);
+                                               print_hit(": closest", c);
+                                               print_hit(", any", a);
+                                               print_hit(", brute force", e);
+                                               mt::out("\n");
+                                           }
+                                       });
         const fw::VariantRun& run = g.runs[v];
         mt::out("  ");
         mt::out(run.name);

@@ -38,7 +38,7 @@ public:
 
     // A direction component from a table of interesting values, or raw bits.
     float direction_component() {
-        static constexpr float kTable[16] = {0.0f,  -0.0f,  1.0f,      -1.0f,     0.5f,     -0.5f,   2.0f,  -2.0f,
+        static constexpr float kTable[16] = {0.0f,        -0.0f, 1.0f,      -1.0f,     0.5f,     -0.5f,  2.0f, -2.0f,
                                              1.0f / 3.0f, -3.0f, 0x1p-110f, -0x1p110f, 0x1p-60f, 1e-30f, 7.0f, -0.25f};
         const std::uint8_t b = byte();
         if (b < 224) return kTable[b % 16];

@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     static constexpr struct {
         Parser parse;
         const char* name;
-    } kParsers[] = {{support::parse_ply, "fuzz.ply"}, {support::parse_obj, "fuzz.obj"}, {support::parse_stl, "fuzz.stl"}};
+    } kParsers[] = {
+        {support::parse_ply, "fuzz.ply"}, {support::parse_obj, "fuzz.obj"}, {support::parse_stl, "fuzz.stl"}};
     const std::string bytes(reinterpret_cast<const char*>(data), size);
     for (const auto& parser : kParsers) {
         const support::MeshLoadResult r = parser.parse(bytes, parser.name);

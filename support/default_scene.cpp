@@ -83,8 +83,10 @@ Part lattice_face(const Lattice& box, int axis, bool hi_side, bool inward) {
     const auto at = [nu](int i, int j) { return static_cast<Index>(j * (nu + 1) + i); };
     for (int j = 0; j < nv; ++j) {
         for (int i = 0; i < nu; ++i) {
-            if (flip) part.quad(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
-            else part.quad(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if (flip)
+                part.quad(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
+            else
+                part.quad(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
         }
     }
     return part;
@@ -225,10 +227,10 @@ void add_room(std::vector<Triangle>& out) {
 }
 
 void add_boxes(std::vector<Triangle>& out) {
-    add_box({{22.25, 0.0, 48.25}, {26.25, 4.0, 52.25}, {8, 8, 8}}, out);     // on the floor: bottom face in y = 0
-    add_box({{0.0, 0.0, 24.25}, {3.0, 6.0, 30.25}, {4, 8, 8}}, out);         // against the x = 0 wall
-    add_box({{52.0, 0.0, 50.0}, {54.0, 24.0, 52.0}, {4, 24, 4}}, out);       // a pillar
-    add_box({{5.0, 15.0, 5.0}, {15.0, 15.0625, 10.0}, {20, 1, 10}}, out);    // a thin slab in the air
+    add_box({{22.25, 0.0, 48.25}, {26.25, 4.0, 52.25}, {8, 8, 8}}, out);   // on the floor: bottom face in y = 0
+    add_box({{0.0, 0.0, 24.25}, {3.0, 6.0, 30.25}, {4, 8, 8}}, out);       // against the x = 0 wall
+    add_box({{52.0, 0.0, 50.0}, {54.0, 24.0, 52.0}, {4, 24, 4}}, out);     // a pillar
+    add_box({{5.0, 15.0, 5.0}, {15.0, 15.0625, 10.0}, {20, 1, 10}}, out);  // a thin slab in the air
 }
 
 }  // namespace

@@ -36,11 +36,16 @@ int paeth_predictor(int left, int above, int upper_left) {
 
 int predictor(Filter filter, int left, int above, int upper_left) {
     switch (filter) {
-        case Filter::none: return 0;
-        case Filter::sub: return left;
-        case Filter::up: return above;
-        case Filter::average: return (left + above) / 2;
-        case Filter::paeth: return paeth_predictor(left, above, upper_left);
+        case Filter::none:
+            return 0;
+        case Filter::sub:
+            return left;
+        case Filter::up:
+            return above;
+        case Filter::average:
+            return (left + above) / 2;
+        case Filter::paeth:
+            return paeth_predictor(left, above, upper_left);
     }
     return 0;
 }
@@ -95,9 +100,9 @@ std::string filtered_scanlines(const Image& image) {
 bool deflate_zlib(std::string_view raw, std::string& out) {
     uLongf size = compressBound(static_cast<uLong>(raw.size()));
     out.resize(size);
-    const int status = compress2(reinterpret_cast<Bytef*>(out.data()), &size,
-                                 reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
-                                 Z_DEFAULT_COMPRESSION);
+    const int status =
+        compress2(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
+                  static_cast<uLong>(raw.size()), Z_DEFAULT_COMPRESSION);
     out.resize(status == Z_OK ? size : 0);
     return status == Z_OK;
 }

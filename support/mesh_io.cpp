@@ -251,10 +251,14 @@ private:
         if (header.format != PlyFormat::none) return bad("second format line");
         if (tok.size() != 3) return bad("expected 'format <type> 1.0'");
         if (tok[2] != "1.0") return bad("unsupported PLY version " + shown(tok[2]));
-        if (tok[1] == "ascii") header.format = PlyFormat::ascii;
-        else if (tok[1] == "binary_little_endian") header.format = PlyFormat::binary_little_endian;
-        else if (tok[1] == "binary_big_endian") header.format = PlyFormat::binary_big_endian;
-        else return bad("unknown format " + shown(tok[1]));
+        if (tok[1] == "ascii")
+            header.format = PlyFormat::ascii;
+        else if (tok[1] == "binary_little_endian")
+            header.format = PlyFormat::binary_little_endian;
+        else if (tok[1] == "binary_big_endian")
+            header.format = PlyFormat::binary_big_endian;
+        else
+            return bad("unknown format " + shown(tok[1]));
         return true;
     }
 
@@ -281,7 +285,8 @@ private:
         const std::string_view type = tok[tok.size() - 2];
         if (!scalar_from_name(type, p.type)) return bad("unknown property type " + shown(type));
         if (p.list && !scalar_from_name(tok[2], p.count_type)) return bad("unknown list count type " + shown(tok[2]));
-        if (p.list && !is_integer(p.count_type)) return bad("list count type " + shown(tok[2]) + " is not an integer type");
+        if (p.list && !is_integer(p.count_type))
+            return bad("list count type " + shown(tok[2]) + " is not an integer type");
         p.name = tok.back();
         std::vector<PlyProperty>& props = header.elements.back().properties;
         for (const PlyProperty& other : props)
@@ -329,7 +334,7 @@ constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 struct PlyLayout {
     std::size_t vertex_element = kNone, face_element = kNone;
     std::array<std::size_t, 3> xyz{kNone, kNone, kNone};  // property positions in the vertex element
-    std::size_t face_indices = kNone;                      // list position in the face element
+    std::size_t face_indices = kNone;                     // list position in the face element
     std::uint64_t vertex_count = 0;
 };
 
@@ -376,8 +381,8 @@ bool plan_faces(const PlyHeader& h, const std::string& name, PlyLayout& layout, 
     if (layout.face_indices == kNone) layout.face_indices = find_property(e, "vertex_index");
     const PlyProperty* p = layout.face_indices == kNone ? nullptr : &e.properties[layout.face_indices];
     if (p == nullptr || !p->list || !is_integer(p->type)) {
-        error = at_line(name, e.line) +
-                "element 'face' has no integer list property 'vertex_indices' or 'vertex_index'";
+        error =
+            at_line(name, e.line) + "element 'face' has no integer list property 'vertex_indices' or 'vertex_index'";
         return false;
     }
     return true;
@@ -388,7 +393,8 @@ bool plan_faces(const PlyHeader& h, const std::string& name, PlyLayout& layout, 
 std::uint64_t min_record_bytes(const PlyElement& e, PlyFormat format) {
     std::uint64_t bytes = 0;
     for (const PlyProperty& p : e.properties)
-        bytes += format == PlyFormat::ascii ? 2 : static_cast<std::uint64_t>(info(p.list ? p.count_type : p.type).bytes);
+        bytes +=
+            format == PlyFormat::ascii ? 2 : static_cast<std::uint64_t>(info(p.list ? p.count_type : p.type).bytes);
     return bytes;
 }
 
@@ -493,14 +499,22 @@ private:
 
     static double decode(Scalar type, std::uint64_t bits) {
         switch (type) {  // C++20 makes the unsigned-to-signed conversions modular
-            case Scalar::i8: return static_cast<std::int8_t>(bits);
-            case Scalar::u8: return static_cast<std::uint8_t>(bits);
-            case Scalar::i16: return static_cast<std::int16_t>(bits);
-            case Scalar::u16: return static_cast<std::uint16_t>(bits);
-            case Scalar::i32: return static_cast<std::int32_t>(bits);
-            case Scalar::u32: return static_cast<std::uint32_t>(bits);
-            case Scalar::f32: return std::bit_cast<float>(static_cast<std::uint32_t>(bits));
-            case Scalar::f64: return std::bit_cast<double>(bits);
+            case Scalar::i8:
+                return static_cast<std::int8_t>(bits);
+            case Scalar::u8:
+                return static_cast<std::uint8_t>(bits);
+            case Scalar::i16:
+                return static_cast<std::int16_t>(bits);
+            case Scalar::u16:
+                return static_cast<std::uint16_t>(bits);
+            case Scalar::i32:
+                return static_cast<std::int32_t>(bits);
+            case Scalar::u32:
+                return static_cast<std::uint32_t>(bits);
+            case Scalar::f32:
+                return std::bit_cast<float>(static_cast<std::uint32_t>(bits));
+            case Scalar::f64:
+                return std::bit_cast<double>(bits);
         }
         return 0.0;
     }
@@ -695,7 +709,9 @@ constexpr std::size_t kStlHeaderBytes = 80;  // free text, may begin with "solid
 constexpr std::size_t kStlFirstRecord = kStlHeaderBytes + 4;
 constexpr std::size_t kStlRecordBytes = 50;  // normal, 3 vertices (12 floats), uint16 attribute
 
-std::uint64_t declared_stl_triangles(std::string_view bytes) { return detail::load_le(bytes.data() + kStlHeaderBytes, 4); }
+std::uint64_t declared_stl_triangles(std::string_view bytes) {
+    return detail::load_le(bytes.data() + kStlHeaderBytes, 4);
+}
 
 // A binary STL has no magic, only a size: 84 + 50 * count. Robust readers decide by it,
 // since exporters also write headers starting with "solid".
@@ -716,7 +732,8 @@ std::string binary_stl_problem(std::string_view bytes, std::size_t& offset) {
     const std::uint64_t expected = kStlFirstRecord + kStlRecordBytes * count;
     std::string what = "binary STL declares " + std::to_string(count) + " triangles (" + std::to_string(expected) +
                        " bytes), but the file has " + std::to_string(bytes.size()) + " bytes: ";
-    if (bytes.size() > expected) return what + std::to_string(bytes.size() - expected) + " bytes follow the last record";
+    if (bytes.size() > expected)
+        return what + std::to_string(bytes.size() - expected) + " bytes follow the last record";
     const std::size_t record = (bytes.size() - kStlFirstRecord) / kStlRecordBytes;
     return what + "record " + std::to_string(record) + " at byte " +
            std::to_string(kStlFirstRecord + record * kStlRecordBytes) + " is truncated";
@@ -728,7 +745,9 @@ MeshLoadResult parse_binary_stl(std::string_view bytes, const std::string& name)
     const auto load_float = [&](std::size_t at) {
         return std::bit_cast<float>(static_cast<std::uint32_t>(detail::load_le(bytes.data() + at, 4)));
     };
-    const auto load_vertex = [&](std::size_t at) { return Vec3{load_float(at), load_float(at + 4), load_float(at + 8)}; };
+    const auto load_vertex = [&](std::size_t at) {
+        return Vec3{load_float(at), load_float(at + 4), load_float(at + 8)};
+    };
     std::vector<Triangle> triangles;
     const std::uint64_t count = declared_stl_triangles(bytes);  // is_binary_stl: the bytes are there
     triangles.reserve(static_cast<std::size_t>(count));
@@ -805,7 +824,8 @@ private:
             std::string_view token;
             double value = 0.0;
             if (!next(token, "a number")) return false;
-            if (!parse_double(token, value)) return fail("non-numeric token " + shown(token) + " in a " + std::string(what));
+            if (!parse_double(token, value))
+                return fail("non-numeric token " + shown(token) + " in a " + std::string(what));
             out[a] = static_cast<float>(value);  // beyond float range: +-inf, which the builder reports
         }
         return true;

@@ -9,7 +9,7 @@ namespace kdtrav::support {
 class Progress {
 public:
     explicit Progress(std::string label);
-    ~Progress();  // finishes the line
+    ~Progress();                   // finishes the line
     void update(double fraction);  // 0..1; redraws at most ~20 times a second
 
     // Adapter for kdtrav::BuildConfig::progress (context = Progress*).

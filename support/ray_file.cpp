@@ -22,8 +22,8 @@ void append_float(std::string& out, float value) { detail::append_le32(out, std:
 bool read_records(const std::string& path, std::size_t record_bytes, std::string& bytes, std::string& error) {
     if (!detail::read_file_bytes(path, bytes, error)) return false;
     if (bytes.size() % record_bytes == 0) return true;
-    error = path + ": size " + std::to_string(bytes.size()) + " is not a multiple of " +
-            std::to_string(record_bytes) + " bytes";
+    error = path + ": size " + std::to_string(bytes.size()) + " is not a multiple of " + std::to_string(record_bytes) +
+            " bytes";
     return false;
 }
 

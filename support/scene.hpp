@@ -50,9 +50,7 @@ struct PreparedVariant {
     typename V::Data data{};
     Status status = Status::ok;
 
-    explicit PreparedVariant(const TreeView& tree) : aux(V::aux_bytes(tree)) {
-        status = V::prepare(tree, aux, data);
-    }
+    explicit PreparedVariant(const TreeView& tree) : aux(V::aux_bytes(tree)) { status = V::prepare(tree, aux, data); }
 };
 
 }  // namespace kdtrav::support

@@ -114,8 +114,7 @@ TEST(AllocCounter, ForwardsCorrectly) {
 TEST(AllocCounter, CountsOnlyTheCallingThread) {
     std::atomic<int> phase{0};
     std::thread worker([&] {
-        while (phase.load() != 1) {
-        }
+        while (phase.load() != 1) {}
         for (int i = 0; i < 100; ++i) {
             void* p = std::malloc(64);
             escape(p);
@@ -128,8 +127,7 @@ TEST(AllocCounter, CountsOnlyTheCallingThread) {
     });
     ac::Scope scope;
     phase.store(1);
-    while (phase.load() != 2) {
-    }
+    while (phase.load() != 2) {}
     scope.stop();
     worker.join();
     EXPECT_EQ(scope.allocations(), 0u);

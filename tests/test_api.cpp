@@ -139,7 +139,8 @@ TEST(Api, TooDeepATreeIsRefusedNotOverflowed) {
 }
 
 TEST(Api, CheckRayNamesExactlyTheMalformedRays) {
-    for (const Ray& ray : testkit::malformed_rays()) EXPECT_EQ(check_ray(ray), Status::invalid_ray) << testkit::describe(ray);
+    for (const Ray& ray : testkit::malformed_rays())
+        EXPECT_EQ(check_ray(ray), Status::invalid_ray) << testkit::describe(ray);
     testkit::Rng rng(3);
     for (const Ray& ray : testkit::random_rays(rng, Box{{-1, -1, -1}, {1, 1, 1}}, 200))
         EXPECT_EQ(check_ray(ray), Status::ok) << testkit::describe(ray);

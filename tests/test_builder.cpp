@@ -366,9 +366,9 @@ TEST(Builder, AcceptsCoordinatesUpToTheLimit) {
 TEST(Builder, HugeAndTinyMagnitudes) {
     for (float magnitude : {1e30f, 1e-30f, 0x1p-120f, 1e20f, 1e-20f}) {
         for (std::uint32_t seed = 0; seed < 3; ++seed) {
-            const std::vector<Triangle> base =
-                seed == 0 ? testkit::random_soup(40 + seed, 150)
-                          : (seed == 1 ? testkit::dyadic_grid_scene(40 + seed, 150) : testkit::box_scene(40 + seed, 10));
+            const std::vector<Triangle> base = seed == 0 ? testkit::random_soup(40 + seed, 150)
+                                                         : (seed == 1 ? testkit::dyadic_grid_scene(40 + seed, 150)
+                                                                      : testkit::box_scene(40 + seed, 10));
             const std::vector<Triangle> tris = testkit::scaled_to(base, magnitude);
             const BuildConfig config;
             const TestTree t = testkit::build_test_tree(tris, config);

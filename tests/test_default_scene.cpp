@@ -158,8 +158,8 @@ TEST(DefaultScene, SpheresAreWatertightByExactSharedEdges) {
         }
     }
     std::printf("%zu sphere-like components, %zu closed components\n", spheres, closed);
-    EXPECT_GE(spheres, 6u);   // five UV spheres and a geodesic one
-    EXPECT_GE(closed, 9u);    // and the torus, the box on the floor and the slab
+    EXPECT_GE(spheres, 6u);  // five UV spheres and a geodesic one
+    EXPECT_GE(closed, 9u);   // and the torus, the box on the floor and the slab
 }
 
 TEST(DefaultScene, BuildsWithTheDefaultConfig) {

@@ -43,9 +43,9 @@ std::uint32_t crc32_bitwise(const std::string& bytes) {
 struct Png {
     std::map<std::string, std::string> chunks;  // type -> data (IDAT concatenated)
     std::vector<std::string> order;
-    std::string raw;                     // inflated scanlines: filter type byte, filtered row
-    std::vector<std::uint8_t> rgb;       // the pixels, un-filtered
-    std::set<int> filters;               // the filter types the rows use
+    std::string raw;                // inflated scanlines: filter type byte, filtered row
+    std::vector<std::uint8_t> rgb;  // the pixels, un-filtered
+    std::set<int> filters;          // the filter types the rows use
 };
 
 std::string read_file(const std::string& path) {
@@ -114,7 +114,9 @@ void unfilter(int width, int height, Png& png) {
         ASSERT_LE(type, 4) << "row " << y;
         png.filters.insert(type);
         for (std::size_t x = 0; x < row_bytes; ++x) {
-            const auto at = [&](std::size_t yy, std::size_t xx) { return static_cast<int>(png.rgb[yy * row_bytes + xx]); };
+            const auto at = [&](std::size_t yy, std::size_t xx) {
+                return static_cast<int>(png.rgb[yy * row_bytes + xx]);
+            };
             const int a = x >= 3 ? at(y, x - 3) : 0, b = y > 0 ? at(y - 1, x) : 0;
             const int c = x >= 3 && y > 0 ? at(y - 1, x - 3) : 0;
             const int filtered = static_cast<unsigned char>(png.raw[y * (row_bytes + 1) + 1 + x]);
@@ -204,8 +206,8 @@ TEST_F(PngFile, SmallImageStructure) {
 TEST_F(PngFile, PixelsSurviveEveryFilterType) {
     std::set<int> filters;
     const std::pair<const char*, Image> images[] = {
-        {"pattern", pattern(200, 120)}, {"noise", noise(33, 17)},   {"shaded", shaded(160, 90)},
-        {"column", pattern(1, 50)},     {"row", pattern(300, 1)},   {"tall", shaded(2, 400)},
+        {"pattern", pattern(200, 120)}, {"noise", noise(33, 17)}, {"shaded", shaded(160, 90)},
+        {"column", pattern(1, 50)},     {"row", pattern(300, 1)}, {"tall", shaded(2, 400)},
     };
     for (const auto& [name, image] : images) {
         const Png png = round_trip(image, dir / (std::string(name) + ".png"));

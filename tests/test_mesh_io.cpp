@@ -167,12 +167,12 @@ TEST(Ply, AsciiSkipsOtherPropertiesAndElementsAndAcceptsCrlf) {
         "property double nx\r\nproperty int32 x\r\nproperty list ushort uchar extra\r\nproperty float64 y\r\n"
         "property uint8 z\r\nelement face 1\r\nproperty uchar flags\r\nproperty list uint8 uint32 vertex_index\r\n"
         "property list uchar float texcoord\r\nelement edge 1\r\nproperty int a\r\nend_header\r\n"
-        "255 2 0.5 0.25\r\n0 0\r\n"          // materials
-        "9 1 3 1 2 3 2.5 7\r\n"             // vertex (1, 2.5, 7)
-        "-1e3 -2 0 -0.125 0\r\n"            // vertex (-2, -0.125, 0)
-        "0.0 3 0 0.5 255\r\n"               // vertex (3, 0.5, 255)
-        "7 3 0 1 2 2 0.1 0.2\r\n"           // face
-        "42\r\n";                           // edge
+        "255 2 0.5 0.25\r\n0 0\r\n"  // materials
+        "9 1 3 1 2 3 2.5 7\r\n"      // vertex (1, 2.5, 7)
+        "-1e3 -2 0 -0.125 0\r\n"     // vertex (-2, -0.125, 0)
+        "0.0 3 0 0.5 255\r\n"        // vertex (3, 0.5, 255)
+        "7 3 0 1 2 2 0.1 0.2\r\n"    // face
+        "42\r\n";                    // edge
     const auto r = parse_ply(text, "crlf.ply");
     ASSERT_TRUE(r.ok) << r.error.message;
     ASSERT_EQ(r.mesh.triangles.size(), 1u);
@@ -203,9 +203,10 @@ TEST(Ply, NonFiniteAndOutOfRangeCoordinatesAreParsedNotRejected) {
 }
 
 TEST(Ply, NoFacesGivesAnEmptyMesh) {
-    const auto r = parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                             "property float z\nend_header\n1 2 3\n",
-                             "m.ply");
+    const auto r = parse_ply(
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n1 2 3\n",
+        "m.ply");
     ASSERT_TRUE(r.ok) << r.error.message;
     EXPECT_TRUE(r.mesh.triangles.empty());
 }
@@ -241,9 +242,8 @@ TEST(Ply, BinaryMixedTypesInBothByteOrders) {
 }
 
 TEST(Ply, BigEndianReadsLikeLittleEndian) {
-    const auto little = parse_ply(binary_header(2) + binary_square_vertices() + binary_face({0, 1, 2, 3}) +
-                                      binary_face({3, 2, 1}),
-                                  "m.ply");
+    const auto little = parse_ply(
+        binary_header(2) + binary_square_vertices() + binary_face({0, 1, 2, 3}) + binary_face({3, 2, 1}), "m.ply");
     const std::endian big = std::endian::big;
     const auto r = parse_ply(binary_header(2, big) + binary_square_vertices(big) + binary_face({0, 1, 2, 3}, big) +
                                  binary_face({3, 2, 1}, big),
@@ -280,15 +280,18 @@ TEST(PlyErrors, NoEndHeader) {
 
 TEST(PlyErrors, BadHeaderLines) {
     const std::string start = "ply\nformat ascii 1.0\n";
-    expect_error(parse_ply("ply\nformat utf8 1.0\nend_header\n", "m.ply"), "m.ply:2: bad header: unknown format 'utf8'");
+    expect_error(parse_ply("ply\nformat utf8 1.0\nend_header\n", "m.ply"),
+                 "m.ply:2: bad header: unknown format 'utf8'");
     expect_error(parse_ply("ply\nformat ascii 2.0\nend_header\n", "m.ply"),
                  "m.ply:2: bad header: unsupported PLY version '2.0'");
     expect_error(parse_ply("ply\nformat ascii\nend_header\n", "m.ply"),
                  "m.ply:2: bad header: expected 'format <type> 1.0'");
-    expect_error(parse_ply(start + "format ascii 1.0\nend_header\n", "m.ply"), "m.ply:3: bad header: second format line");
+    expect_error(parse_ply(start + "format ascii 1.0\nend_header\n", "m.ply"),
+                 "m.ply:3: bad header: second format line");
     expect_error(parse_ply("ply\nelement vertex 0\nend_header\n", "m.ply"),
                  "m.ply:3: bad header: no format line before end_header");
-    expect_error(parse_ply(start + "bogus line\nend_header\n", "m.ply"), "m.ply:3: bad header: unknown header keyword 'bogus'");
+    expect_error(parse_ply(start + "bogus line\nend_header\n", "m.ply"),
+                 "m.ply:3: bad header: unknown header keyword 'bogus'");
     expect_error(parse_ply(start + "property float x\nend_header\n", "m.ply"),
                  "m.ply:3: bad header: property before any element");
     expect_error(parse_ply(start + "element vertex many\nend_header\n", "m.ply"),
@@ -310,7 +313,8 @@ TEST(PlyErrors, BadHeaderLines) {
     expect_error(parse_ply(start + "element vertex 0\nelement vertex 0\nend_header\n", "m.ply"),
                  "m.ply:4: bad header: second element 'vertex'");
     expect_error(parse_ply("ply\nformat ascii 1.0\x01\x02\nend_header\n", "m.ply"),
-                 "m.ply:2: bad header: unsupported PLY version '1.0?" "?'");
+                 "m.ply:2: bad header: unsupported PLY version '1.0?"
+                 "?'");
 }
 
 TEST(PlyErrors, MissingOrMistypedRequiredProperties) {
@@ -330,27 +334,32 @@ TEST(PlyErrors, MissingOrMistypedRequiredProperties) {
 // A count the file cannot hold is an error at its header line, not a huge allocation.
 TEST(PlyErrors, AbsurdHeaderCounts) {
     const std::string ascii = ascii_ply(4000000000, kSquare, 1, "4 0 1 2 3\n");
-    expect_error(parse_ply(ascii, "m.ply"), "m.ply:3: element 'vertex' declares 4000000000 records of at least 6 "
-                                            "bytes, but only 34 bytes follow the header");
+    expect_error(parse_ply(ascii, "m.ply"),
+                 "m.ply:3: element 'vertex' declares 4000000000 records of at least 6 "
+                 "bytes, but only 34 bytes follow the header");
     std::string binary = binary_header(1) + binary_square_vertices() + binary_face({0, 1, 2});
     binary.replace(binary.find("vertex 4"), 8, "vertex 4000000000");
-    expect_error(parse_ply(binary, "m.ply"), "m.ply:3: element 'vertex' declares 4000000000 records of at least 12 "
-                                             "bytes, but only 61 bytes follow the header");
+    expect_error(parse_ply(binary, "m.ply"),
+                 "m.ply:3: element 'vertex' declares 4000000000 records of at least 12 "
+                 "bytes, but only 61 bytes follow the header");
     const std::string faces = binary_header(1000000) + binary_square_vertices() + binary_face({0, 1, 2});
-    expect_error(parse_ply(faces, "m.ply"), "m.ply:7: element 'face' declares 1000000 records of at least 1 bytes, "
-                                            "but only 61 bytes follow the header");
+    expect_error(parse_ply(faces, "m.ply"),
+                 "m.ply:7: element 'face' declares 1000000 records of at least 1 bytes, "
+                 "but only 61 bytes follow the header");
     std::string huge = ascii_ply(3, "0 0 0\n1 0 0\n1 1 0\n", 1, "3 0 1 2\n");
     huge.replace(huge.find("vertex 3"), 8, "vertex 99999999999999999999");
-    expect_error(parse_ply(huge, "m.ply"), "m.ply:3: bad header: element count '99999999999999999999' is not a valid count");
+    expect_error(parse_ply(huge, "m.ply"),
+                 "m.ply:3: bad header: element count '99999999999999999999' is not a valid count");
     std::string many = ascii_ply(3, "0 0 0\n1 0 0\n1 1 0\n", 1, "3 0 1 2\n");
     many.replace(many.find("vertex 3"), 8, "vertex 5000000000");
-    expect_error(parse_ply(many, "m.ply"), "m.ply:3: element 'vertex' declares 5000000000 vertices, more than 2^32 - 1");
+    expect_error(parse_ply(many, "m.ply"),
+                 "m.ply:3: element 'vertex' declares 5000000000 vertices, more than 2^32 - 1");
 }
 
 // Records without properties occupy no bytes, so any count of them reads instantly.
 TEST(PlyErrors, HugeCountOfEmptyRecordsIsHarmless) {
-    const auto r = parse_ply("ply\nformat binary_little_endian 1.0\nelement nothing 18000000000000000000\nend_header\n",
-                             "m.ply");
+    const auto r =
+        parse_ply("ply\nformat binary_little_endian 1.0\nelement nothing 18000000000000000000\nend_header\n", "m.ply");
     ASSERT_TRUE(r.ok) << r.error.message;
     EXPECT_TRUE(r.mesh.triangles.empty());
 }
@@ -398,8 +407,8 @@ TEST(PlyErrors, AsciiIntegersMustBeIntegersOfTheirType) {
 TEST(PlyErrors, BinaryFaceIndexOutOfRangeNamesTheByte) {
     for (const std::endian order : kBothOrders) {
         const std::size_t h = binary_header(1, order).size();
-        const auto r = parse_ply(
-            binary_header(1, order) + binary_square_vertices(order) + binary_face({0, 1, 4}, order), "m.ply");
+        const auto r =
+            parse_ply(binary_header(1, order) + binary_square_vertices(order) + binary_face({0, 1, 4}, order), "m.ply");
         // Vertices take 48 bytes, then the count (1 byte) and two 4-byte indices.
         expect_error(r, "m.ply: byte " + std::to_string(h + 48 + 1 + 8) +
                             ": element 'face' record 0: face index 4 is out of range (the file has 4 vertices)");
@@ -449,8 +458,9 @@ TEST(PlyErrors, BinaryHugeListCount) {
     expect_error(parse_ply(bytes, "m.ply"), "m.ply: byte " + std::to_string(header.size() + 4) +
                                                 ": element 'face' record 0: face index 0 is out of range (the file "
                                                 "has 0 vertices)");
-    std::string skipped = "ply\nformat binary_little_endian 1.0\nelement junk 1\nproperty list uint double d\n"
-                          "end_header\n";
+    std::string skipped =
+        "ply\nformat binary_little_endian 1.0\nelement junk 1\nproperty list uint double d\n"
+        "end_header\n";
     const std::size_t at = skipped.size();
     put(skipped, 4000000000u);
     put(skipped, 1.0);
@@ -462,8 +472,8 @@ TEST(PlyErrors, BinaryHugeListCount) {
 TEST(PlyErrors, BinaryNegativeListCount) {
     const std::string header =
         "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list char int vertex_indices\nend_header\n";
-    expect_error(parse_ply(header + "\xFF", "m.ply"), "m.ply: byte " + std::to_string(header.size()) +
-                                                          ": element 'face' record 0: negative list count -1");
+    expect_error(parse_ply(header + "\xFF", "m.ply"),
+                 "m.ply: byte " + std::to_string(header.size()) + ": element 'face' record 0: negative list count -1");
 }
 
 // ------------------------------------------------------------------ OBJ
@@ -533,17 +543,19 @@ TEST(ObjErrors, EveryPathNamesFileAndLine) {
                  "m.obj:4: bad face vertex '-99999999999999999999' (expected i, i/j, i/j/k or i//k)");
     expect_error(parse_obj(v3 + "f 1/1/1/1 2 3\n", "m.obj"),
                  "m.obj:4: bad face vertex '1/1/1/1' (expected i, i/j, i/j/k or i//k)");
-    expect_error(parse_obj(v3 + "f 1 2/a 3\n", "m.obj"), "m.obj:4: bad face vertex '2/a' (expected i, i/j, i/j/k or i//k)");
-    expect_error(parse_obj(v3 + "f 1 /2 3\n", "m.obj"), "m.obj:4: bad face vertex '/2' (expected i, i/j, i/j/k or i//k)");
-    expect_error(parse_obj(v3 + "f 1 2.0 3\n", "m.obj"), "m.obj:4: bad face vertex '2.0' (expected i, i/j, i/j/k or i//k)");
+    expect_error(parse_obj(v3 + "f 1 2/a 3\n", "m.obj"),
+                 "m.obj:4: bad face vertex '2/a' (expected i, i/j, i/j/k or i//k)");
+    expect_error(parse_obj(v3 + "f 1 /2 3\n", "m.obj"),
+                 "m.obj:4: bad face vertex '/2' (expected i, i/j, i/j/k or i//k)");
+    expect_error(parse_obj(v3 + "f 1 2.0 3\n", "m.obj"),
+                 "m.obj:4: bad face vertex '2.0' (expected i, i/j, i/j/k or i//k)");
 }
 
 // ------------------------------------------------------------------ STL
 
 // Values an ascii writer must print exactly: a non-terminating binary fraction, -0,
 // a subnormal, the largest float; the shortest decimals read back bit for bit.
-const std::vector<Triangle> kAwkward{{{0.1f, -0.0f, 1e-40f}, {3.4028235e38f, 1, 2}, {-7.25f, 1e-30f, 5}},
-                                     {P0, P1, P2}};
+const std::vector<Triangle> kAwkward{{{0.1f, -0.0f, 1e-40f}, {3.4028235e38f, 1, 2}, {-7.25f, 1e-30f, 5}}, {P0, P1, P2}};
 
 TEST(Stl, AsciiAndBinaryGiveTheSameTriangles) {
     expect_triangles(parse_stl(ascii_stl(kAwkward), "m.stl"), kAwkward);
@@ -593,9 +605,7 @@ TEST(Stl, NonFiniteCoordinatesAreParsed) {
     EXPECT_EQ(std::bit_cast<std::uint32_t>(r.mesh.triangles.at(0).v0[0]), 0x7FC00001u);
 }
 
-TEST(StlErrors, Empty) {
-    expect_error(parse_stl("", "m.stl"), "m.stl: file is empty");
-}
+TEST(StlErrors, Empty) { expect_error(parse_stl("", "m.stl"), "m.stl: file is empty"); }
 
 // Lines as ascii_stl lays them out: facet i's "facet normal" on 2 + 7i, its vertices on
 // 4 + 7i .. 6 + 7i, "endloop" on 7 + 7i.
@@ -615,8 +625,9 @@ TEST(StlErrors, AsciiBadKeywordsNameLineAndFacet) {
     expect_error(parse_stl(with("outer loop", "outer_loop", 1), "m.stl"),
                  "m.stl:10: facet 1: expected 'outer', found 'outer_loop'");
     expect_error(parse_stl(with("outer loop", "outer lop"), "m.stl"), "m.stl:3: facet 0: expected 'loop', found 'lop'");
-    expect_error(parse_stl(with("endloop", "end loop"), "m.stl"), "m.stl:7: facet 0: expected 'endloop' (an STL facet "
-                                                                  "has exactly 3 vertices), found 'end'");
+    expect_error(parse_stl(with("endloop", "end loop"), "m.stl"),
+                 "m.stl:7: facet 0: expected 'endloop' (an STL facet "
+                 "has exactly 3 vertices), found 'end'");
     expect_error(parse_stl(with("endfacet", "endfacets", 1), "m.stl"),
                  "m.stl:15: facet 1: expected 'endfacet', found 'endfacets'");
     expect_error(parse_stl(with("endsolid test", "endsolid test\nsolids"), "m.stl"),
@@ -665,7 +676,8 @@ TEST(StlErrors, AsciiTruncated) {
                  "m.stl:16: unexpected end of file: expected 'facet' or 'endsolid'");
     expect_error(parse_stl(cut_before("vertex 1 0 0"), "m.stl"),
                  "m.stl:5: facet 0: unexpected end of file: expected 'vertex'");
-    expect_error(parse_stl(cut_before("1 1 0"), "m.stl"), "m.stl:6: facet 0: unexpected end of file: expected a number");
+    expect_error(parse_stl(cut_before("1 1 0"), "m.stl"),
+                 "m.stl:6: facet 0: unexpected end of file: expected a number");
     expect_error(parse_stl(cut_before("endfacet", 1), "m.stl"),
                  "m.stl:15: facet 1: unexpected end of file: expected 'endfacet'");
 }
@@ -675,12 +687,14 @@ TEST(StlErrors, BinaryCountMustMatchTheSize) {
     expect_error(parse_stl(good.substr(0, 174), "m.stl"),
                  "m.stl: byte 80: binary STL declares 2 triangles (184 bytes), but the file has 174 bytes: record 1 "
                  "at byte 134 is truncated");
-    expect_error(parse_stl(good + "xyz", "m.stl"), "m.stl: byte 80: binary STL declares 2 triangles (184 bytes), but "
-                                                   "the file has 187 bytes: 3 bytes follow the last record");
+    expect_error(parse_stl(good + "xyz", "m.stl"),
+                 "m.stl: byte 80: binary STL declares 2 triangles (184 bytes), but "
+                 "the file has 187 bytes: 3 bytes follow the last record");
     std::string huge = good.substr(0, 84);
     huge.replace(80, 4, "\xFF\xFF\xFF\xFF");
-    expect_error(parse_stl(huge, "m.stl"), "m.stl: byte 80: binary STL declares 4294967295 triangles (214748364834 "
-                                           "bytes), but the file has 84 bytes: record 0 at byte 84 is truncated");
+    expect_error(parse_stl(huge, "m.stl"),
+                 "m.stl: byte 80: binary STL declares 4294967295 triangles (214748364834 "
+                 "bytes), but the file has 84 bytes: record 0 at byte 84 is truncated");
     expect_error(parse_stl(good.substr(0, 83), "m.stl"),
                  "m.stl: byte 0: too short for a binary STL: the header and triangle count take 84 bytes, the file "
                  "has 83");
@@ -730,8 +744,8 @@ TEST_F(MeshFile, AsciiPlyRoundTrip) {
 }
 
 TEST_F(MeshFile, BinaryPlyRoundTrip) {
-    const std::string path =
-        write("square.ply", binary_header(2) + binary_square_vertices() + binary_face({0, 1, 2, 3}) + binary_face({3, 2, 1}));
+    const std::string path = write(
+        "square.ply", binary_header(2) + binary_square_vertices() + binary_face({0, 1, 2, 3}) + binary_face({3, 2, 1}));
     const auto r = load_mesh(path);
     ASSERT_TRUE(r.ok) << r.error.message;
     ASSERT_EQ(r.mesh.triangles.size(), 3u);
@@ -769,8 +783,9 @@ TEST_F(MeshFile, ErrorsFromFilesNameThePath) {
     const std::string stl = write("bad.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n");
     expect_error(load_mesh(stl), stl + ":5: facet 0: unexpected end of file: expected a number");
     const std::string binary = write("bad.STL", binary_stl(kSquareTriangles).substr(0, 100));
-    expect_error(load_mesh(binary), binary + ": byte 80: binary STL declares 2 triangles (184 bytes), but the file "
-                                             "has 100 bytes: record 0 at byte 84 is truncated");
+    expect_error(load_mesh(binary), binary +
+                                        ": byte 80: binary STL declares 2 triangles (184 bytes), but the file "
+                                        "has 100 bytes: record 0 at byte 84 is truncated");
 }
 
 TEST_F(MeshFile, FormatChosenByContentThenExtension) {
@@ -779,7 +794,8 @@ TEST_F(MeshFile, FormatChosenByContentThenExtension) {
     const std::string upper = write("UPPER.OBJ", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
     EXPECT_TRUE(load_mesh(upper).ok) << load_mesh(upper).error.message;
     const std::string obj_named_ply = write("really_obj.ply", "v 0 0 0\n");
-    expect_error(load_mesh(obj_named_ply), obj_named_ply + ":1: bad header: the file does not start with the line 'ply'");
+    expect_error(load_mesh(obj_named_ply),
+                 obj_named_ply + ":1: bad header: the file does not start with the line 'ply'");
     // STL by content whatever the name: an OBJ reader would skip every STL line and
     // return an empty mesh.
     expect_triangles(load_mesh(write("really_stl.obj", ascii_stl(kSquareTriangles))), kSquareTriangles);
@@ -787,8 +803,9 @@ TEST_F(MeshFile, FormatChosenByContentThenExtension) {
     const std::string stl_by_name = write("UPPER.STL", "not a mesh");
     expect_error(load_mesh(stl_by_name), stl_by_name + ":1: expected 'solid', found 'not'");
     const std::string unknown = write("mesh.dat", "v 0 0 0\n");
-    expect_error(load_mesh(unknown), unknown + ": unknown mesh format: not PLY or STL by content, and the name does "
-                                               "not end in .ply, .obj or .stl");
+    expect_error(load_mesh(unknown), unknown +
+                                         ": unknown mesh format: not PLY or STL by content, and the name does "
+                                         "not end in .ply, .obj or .stl");
 }
 
 // ------------------------------------------------------------------ robustness sweep
@@ -833,9 +850,14 @@ const fs::path kAssimpModels = "/usr/share/assimp/models";
 TEST(AssimpModels, StlFilesReadAsTheirExportersWrote) {
     if (!fs::is_directory(kAssimpModels / "STL")) GTEST_SKIP() << "assimp-testmodels is not installed";
     const std::pair<const char*, std::size_t> counts[] = {
-        {"STL/3DSMaxExport.STL", 2000},       {"STL/Spider_binary.stl", 1368}, {"STL/Spider_ascii.stl", 1368},
-        {"STL/Wuson.stl", 3732},              {"STL/sphereWithHole.stl", 285}, {"STL/triangle.stl", 1},
-        {"STL/triangle_with_two_solids.stl", 2}, {"STL/triangle_with_empty_solid.stl", 1},
+        {"STL/3DSMaxExport.STL", 2000},
+        {"STL/Spider_binary.stl", 1368},
+        {"STL/Spider_ascii.stl", 1368},
+        {"STL/Wuson.stl", 3732},
+        {"STL/sphereWithHole.stl", 285},
+        {"STL/triangle.stl", 1},
+        {"STL/triangle_with_two_solids.stl", 2},
+        {"STL/triangle_with_empty_solid.stl", 1},
         {"STL/formatDetection", 1},  // no extension: STL by content
     };
     for (const auto& [file, triangles] : counts) {

@@ -60,14 +60,14 @@ TEST_F(RayFile, RayLayoutIsPackedLittleEndian) {
     std::string error;
     ASSERT_TRUE(write_rays(file("r.bin"), {Ray{{1.0f, 2.0f, -2.0f}, {0.5f, 0.0f, -0.0f}, 0.0f, 3.0f}}, error));
     EXPECT_EQ(testkit::read_file(file("r.bin")), std::string("\x00\x00\x80\x3F"
-                                                   "\x00\x00\x00\x40"
-                                                   "\x00\x00\x00\xC0"
-                                                   "\x00\x00\x00\x3F"
-                                                   "\x00\x00\x00\x00"
-                                                   "\x00\x00\x00\x80"
-                                                   "\x00\x00\x00\x00"
-                                                   "\x00\x00\x40\x40",
-                                                   32));
+                                                             "\x00\x00\x00\x40"
+                                                             "\x00\x00\x00\xC0"
+                                                             "\x00\x00\x00\x3F"
+                                                             "\x00\x00\x00\x00"
+                                                             "\x00\x00\x00\x80"
+                                                             "\x00\x00\x00\x00"
+                                                             "\x00\x00\x40\x40",
+                                                             32));
 }
 
 TEST_F(RayFile, HitsRoundTripAndLayout) {

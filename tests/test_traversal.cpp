@@ -37,13 +37,13 @@ using namespace kdtrav::detail;
 namespace {
 
 using support::PreparedVariant;
+using testkit::bits;
 using testkit::brute_force;
 using testkit::describe;
 using testkit::HandNode;
 using testkit::hex;
 using testkit::same_bits;
 using testkit::same_hit;
-using testkit::bits;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t kRaysPerScene = 3000;
@@ -196,7 +196,8 @@ const std::vector<Case>& hand_cases() {
         for (const HandShape& shape : hand_shapes()) {
             std::vector<Triangle> tris = hand_scene();
             const Box bounds = support::bounds_of(tris);
-            auto t = std::make_shared<testkit::HandTree>(testkit::make_hand_tree(std::move(tris), bounds, shape.preorder));
+            auto t =
+                std::make_shared<testkit::HandTree>(testkit::make_hand_tree(std::move(tris), bounds, shape.preorder));
             std::vector<Ray> rays = hand_rays(*t, seed++);
             const TreeView view = t->view;
             const std::span<const Triangle> span = t->triangles;
@@ -405,8 +406,7 @@ void expect_watertight(float radius, Vec3 center) {
             // finite size either.
             const bool hit = c.expected[i].found() && std::isfinite(c.expected[i].t);
             if (!hit && escapes++ < 3)
-                ADD_FAILURE() << c.name
-                              << ": brute force lets a ray escape the closed mesh: " << describe(c.rays[i])
+                ADD_FAILURE() << c.name << ": brute force lets a ray escape the closed mesh: " << describe(c.rays[i])
                               << " -> " << describe(c.expected[i]);
         }
         EXPECT_EQ(escapes, 0u) << c.name;
@@ -645,8 +645,9 @@ void expect_caught(std::string& summary) {
 TEST(TraversalTeeth, BrokenVariantsAreCaught) {
     std::string summary;
     EXPECT_EQ(count_caught<testkit::teeth::CorrectThroughHarness>(summary), 0u) << summary;
-    [&]<class... Broken>(VariantList<Broken...>) { (expect_caught<Broken>(summary), ...); }(
-        testkit::teeth::BrokenVariants{});
+    [&]<class... Broken>(VariantList<Broken...>) {
+        (expect_caught<Broken>(summary), ...);
+    }(testkit::teeth::BrokenVariants{});
     std::printf("%s", summary.c_str());
 }
 

@@ -10,8 +10,8 @@
 
 #include "kdtrav/kdtrav.hpp"
 #include "testkit/rng.hpp"
-#include "testkit/trees.hpp"
 #include "testkit/scenes.hpp"
+#include "testkit/trees.hpp"
 
 namespace kdtrav {
 
@@ -142,7 +142,8 @@ TEST(Validate, RejectsNonFiniteSplits) {
         f.nodes[1] = Node::inner(1, fine, 3);
         EXPECT_EQ(validate_tree(f.view()), Status::ok) << fine;
     }
-    for (float too_large : {step_up(kMaxCoordinate, 1), -step_up(kMaxCoordinate, 1), std::numeric_limits<float>::max()}) {
+    for (float too_large :
+         {step_up(kMaxCoordinate, 1), -step_up(kMaxCoordinate, 1), std::numeric_limits<float>::max()}) {
         Fixture f;
         f.nodes[1] = Node::inner(1, too_large, 3);
         EXPECT_EQ(validate_tree(f.view()), Status::invalid_tree) << too_large;

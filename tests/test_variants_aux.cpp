@@ -156,9 +156,8 @@ struct RayCheck {
 
 // Compares one ray with brute force (both queries), checks the step bound, and SC.
 template <class V>
-::testing::AssertionResult check_ray(const typename V::Data& data, const TreeView& tree,
-                                     std::span<const Triangle> tris, const Ray& ray, const RayCheck& rc,
-                                     TraversalStats* total = nullptr) {
+::testing::AssertionResult check_ray(const typename V::Data& data, const TreeView& tree, std::span<const Triangle> tris,
+                                     const Ray& ray, const RayCheck& rc, TraversalStats* total = nullptr) {
     const Hit expect = brute_force(tris, ray);
     const Hit expect_any = brute_force(tris, ray, Query::any_hit);
     VisitLog closest_rec, any_rec;
@@ -195,8 +194,8 @@ template <class V>
 
 // Runs a set of rays on every variant under test.
 template <class V>
-void check_rays(const TreeView& tree, std::span<const Triangle> tris, const std::vector<Ray>& rays,
-                bool check_coverage, const std::string& what) {
+void check_rays(const TreeView& tree, std::span<const Triangle> tris, const std::vector<Ray>& rays, bool check_coverage,
+                const std::string& what) {
     PreparedVariant<V> prepared(tree);
     ASSERT_EQ(prepared.status, Status::ok) << what;
     RayCheck rc;
@@ -266,8 +265,8 @@ std::vector<Triangle> half_grid_triangles(std::uint32_t seed, std::size_t count)
 
 // Directions whose components are 0, -0 or +-2^k: every crossing parameter is dyadic.
 std::vector<Vec3> dyadic_directions() {
-    std::vector<Vec3> base = {{1, 1, 1},  {1, 1, 0},     {1, -1, 0.5f}, {2, 1, 0.5f}, {1, 0, 0},
-                              {0, 0, 1},  {0.5f, 1, 2}, {1, 1, -0.0f}, {-0.0f, 1, 1}, {0.25f, 1, 1}};
+    std::vector<Vec3> base = {{1, 1, 1}, {1, 1, 0},    {1, -1, 0.5f}, {2, 1, 0.5f},  {1, 0, 0},
+                              {0, 0, 1}, {0.5f, 1, 2}, {1, 1, -0.0f}, {-0.0f, 1, 1}, {0.25f, 1, 1}};
     std::vector<Vec3> out;
     for (const Vec3& b : base)
         for (int signs = 0; signs < 8; ++signs) {
@@ -290,10 +289,17 @@ std::vector<Ray> grid_rays(std::uint32_t seed, std::size_t count, float lo = -1.
         for (int a = 0; a < 3; ++a) r.org[a] = rng.grid(static_cast<int>(lo), static_cast<int>(hi), 2);
         r.dir = dirs[rng.below(static_cast<std::uint32_t>(dirs.size()))];
         switch (rng.below(5)) {
-            case 0: r.tmax = rng.grid(0, 4, 4); break;           // ends on a grid parameter
-            case 1: r.tmin = rng.grid(0, 2, 4); break;           // starts later
-            case 2: r.tmin = r.tmax = rng.grid(0, 3, 2); break;  // a single point
-            default: break;                                      // [0, +inf)
+            case 0:
+                r.tmax = rng.grid(0, 4, 4);
+                break;  // ends on a grid parameter
+            case 1:
+                r.tmin = rng.grid(0, 2, 4);
+                break;  // starts later
+            case 2:
+                r.tmin = r.tmax = rng.grid(0, 3, 2);
+                break;  // a single point
+            default:
+                break;  // [0, +inf)
         }
         out.push_back(r);
     }
@@ -315,15 +321,15 @@ testkit::HandTree flat_cell_tree(std::uint32_t seed) {
     auto Y = [](float s) { return HandNode::inner(1, s); };
     auto Z = [](float s) { return HandNode::inner(2, s); };
     const std::vector<HandNode> pre = {
-        X(2),                          // [0,2] | [2,4]
-        X(2),                          //   [0,2] | [2,2]
-        Y(2), Y(2), I, I, Z(1), Z(1), I, I, I,  // [0,2]: y=2 doubled, then z=1 doubled
-        I,                             //   [2,2] flat
-        X(2),                          // [2,4]: [2,2] | [2,4]
-        I,                             //   [2,2] flat again
-        Y(2),                          //   [2,4]: y
-        Z(1), I, Z(1), I, I,           //     y<=2: z=1 doubled
-        Y(2), I, X(3), I, I,           //     y>=2: [2,2] flat, then x=3
+        X(2),                                      // [0,2] | [2,4]
+        X(2),                                      //   [0,2] | [2,2]
+        Y(2), Y(2), I,    I, Z(1), Z(1), I, I, I,  // [0,2]: y=2 doubled, then z=1 doubled
+        I,                                         //   [2,2] flat
+        X(2),                                      // [2,4]: [2,2] | [2,4]
+        I,                                         //   [2,2] flat again
+        Y(2),                                      //   [2,4]: y
+        Z(1), I,    Z(1), I, I,                    //     y<=2: z=1 doubled
+        Y(2), I,    X(3), I, I,                    //     y>=2: [2,2] flat, then x=3
     };
     return testkit::make_hand_tree(half_grid_triangles(seed, 60), Box{{0, 0, 0}, {4, 4, 4}}, pre);
 }
@@ -336,7 +342,11 @@ testkit::HandTree outside_split_tree(std::uint32_t seed) {
         HandNode::inner(0, 6),   // beyond the box: right child empty
         HandNode::inner(1, -1),  //   below the box: left child empty
         I,
-        HandNode::inner(2, 2), HandNode::inner(0, 4), I, I, I,  // x = 4 on the box face
+        HandNode::inner(2, 2),
+        HandNode::inner(0, 4),
+        I,
+        I,
+        I,  // x = 4 on the box face
         I,
     };
     return testkit::make_hand_tree(half_grid_triangles(seed, 40), Box{{0, 0, 0}, {4, 4, 4}}, pre);
@@ -508,11 +518,11 @@ TYPED_TEST(AuxVariant, ExitThroughVertexAndEdge) {
     for (float s : {1.0f, -1.0f}) {
         rays.push_back({{0.5f, 0.5f, 0.5f}, {s, s, s}});
         rays.push_back({{2 - s * 1.5f, 2 - s * 1.5f, 2 - s * 1.5f}, {s, s, s}});
-        rays.push_back({{2 - s * 1.5f, 2 - s * 1.5f, 0.5f}, {s, s, 0.0f}});   // along z-edges
+        rays.push_back({{2 - s * 1.5f, 2 - s * 1.5f, 0.5f}, {s, s, 0.0f}});  // along z-edges
         rays.push_back({{2 - s * 1.5f, 2 - s * 1.5f, 0.5f}, {s, s, -0.0f}});
-        rays.push_back({{2, 2, 2}, {s, s, s}});                            // starting at the vertex
-        rays.push_back({{2 - s, 2 - s, 2 - s}, {s, s, s}, 0.0f, 1.0f});    // ending at it
-        rays.push_back({{0, 0, 0}, {s, s, s}});                            // from a box corner
+        rays.push_back({{2, 2, 2}, {s, s, s}});                          // starting at the vertex
+        rays.push_back({{2 - s, 2 - s, 2 - s}, {s, s, s}, 0.0f, 1.0f});  // ending at it
+        rays.push_back({{0, 0, 0}, {s, s, s}});                          // from a box corner
     }
     check_rays<TypeParam>(t.view, t.triangles, rays, true, "vertex/edge exits");
 }

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "kdtrav/trace.hpp"
 #include "kdtrav/build.hpp"
 #include "kdtrav/leaf_intersector.hpp"
 #include "kdtrav/observer.hpp"
 #include "kdtrav/registry.hpp"
+#include "kdtrav/trace.hpp"
 #include "kdtrav/variants/branchless.hpp"
 #include "kdtrav/variants/brute_force.hpp"
 #include "kdtrav/variants/recursive_direction.hpp"
@@ -126,7 +126,8 @@ Vec3 random_direction(Rng& rng, std::uint32_t zero_percent) {
 // Per axis uniform in the box, or on one of its two faces.
 Vec3 point_in(Rng& rng, const Box& b) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = rng.chance(50) ? rng.uniform(b.lo[a], b.hi[a]) : (rng.chance(50) ? b.lo[a] : b.hi[a]);
+    for (int a = 0; a < 3; ++a)
+        p[a] = rng.chance(50) ? rng.uniform(b.lo[a], b.hi[a]) : (rng.chance(50) ? b.lo[a] : b.hi[a]);
     return p;
 }
 
@@ -201,7 +202,8 @@ std::vector<Ray> origin_on_plane_rays(std::uint32_t seed, const TreeView& tree, 
             const int choice = rng.between(0, 3);
             if (choice == 0) r.dir[node.axis()] = rng.signed_zero();
             // A nonzero component too small to invert (untrusted axis: split distances NaN).
-            if (choice == 1) r.dir[node.axis()] = (rng.chance(50) ? 1.0f : -1.0f) * std::ldexp(1.0f, -rng.between(101, 149));
+            if (choice == 1)
+                r.dir[node.axis()] = (rng.chance(50) ? 1.0f : -1.0f) * std::ldexp(1.0f, -rng.between(101, 149));
             if (r.dir[0] == 0.0f && r.dir[1] == 0.0f && r.dir[2] == 0.0f) r.dir[(node.axis() + 1) % 3] = 1.0f;
             if (rng.chance(30)) r.tmax = rng.grid(0, 8, 8);
             rays.push_back(r);
@@ -237,10 +239,18 @@ std::vector<Ray> endpoint_on_plane_rays(std::uint32_t seed, const TreeView& tree
         }
         if (!exact) continue;
         switch (rng.between(0, 3)) {
-            case 0: r.tmin = k; break;                 // entry point on the plane
-            case 1: r.tmax = k; break;                 // exit point on the plane
-            case 2: r.tmin = r.tmax = k; break;        // exit == entry, on the plane
-            default: r.tmin = k; r.tmax = k + 1.0f;    // short segment from the plane
+            case 0:
+                r.tmin = k;
+                break;  // entry point on the plane
+            case 1:
+                r.tmax = k;
+                break;  // exit point on the plane
+            case 2:
+                r.tmin = r.tmax = k;
+                break;  // exit == entry, on the plane
+            default:
+                r.tmin = k;
+                r.tmax = k + 1.0f;  // short segment from the plane
         }
         rays.push_back(r);
     }
@@ -304,7 +314,8 @@ TYPED_TEST(StackVariant, RandomScenesAgreeWithBruteForce) {
 TYPED_TEST(StackVariant, OriginsOnSplitPlanes) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
         const TestTree t = build_tree(random_scene(seed + 20, 300));
-        expect_agrees<TypeParam>(t.tree(), t.triangles, origin_on_plane_rays(seed, t.tree(), 6, 300), "origins on planes");
+        expect_agrees<TypeParam>(t.tree(), t.triangles, origin_on_plane_rays(seed, t.tree(), 6, 300),
+                                 "origins on planes");
     }
 }
 
@@ -350,8 +361,12 @@ TYPED_TEST(StackVariant, UntrustedAxes) {
         const int a = rng.between(0, 2);
         const float sign = rng.chance(50) ? 1.0f : -1.0f;
         switch (rng.between(0, 2)) {
-            case 0: r.dir[a] = sign * std::ldexp(1.0f, -rng.between(101, 149)); break;
-            case 1: r.dir[a] = sign * std::ldexp(1.0f, rng.between(101, 120)); break;
+            case 0:
+                r.dir[a] = sign * std::ldexp(1.0f, -rng.between(101, 149));
+                break;
+            case 1:
+                r.dir[a] = sign * std::ldexp(1.0f, rng.between(101, 120));
+                break;
             default:
                 r.org[a] = sign * std::ldexp(1.0f, rng.between(101, 110));
                 r.dir[a] = -sign * std::ldexp(1.0f, rng.between(95, 105));
@@ -384,9 +399,9 @@ std::vector<Triangle> flat_cell_triangles(std::uint32_t seed) {
         auto v = [&] { return Vec3{rng.grid(-4, 4, 4), rng.grid(-4, 4, 4), rng.grid(-4, 4, 4)}; };
         Triangle t{v(), v(), v()};
         const int kind = rng.between(0, 3);
-        if (kind == 0) t.v0[0] = t.v1[0] = t.v2[0] = 0.0f;            // lying in x = 0
-        if (kind == 1) t.v0[1] = t.v1[1] = t.v2[1] = 1.0f;            // lying in y = 1
-        if (kind == 2) t.v0[0] = 0.0f;                                // touching x = 0 with a vertex
+        if (kind == 0) t.v0[0] = t.v1[0] = t.v2[0] = 0.0f;  // lying in x = 0
+        if (kind == 1) t.v0[1] = t.v1[1] = t.v2[1] = 1.0f;  // lying in y = 1
+        if (kind == 2) t.v0[0] = 0.0f;                      // touching x = 0 with a vertex
         tris.push_back(t);
     }
     return tris;
@@ -399,8 +414,8 @@ std::vector<std::vector<HandNode>> flat_cell_layouts() {
         // x = 0 twice on the right: right-left is the flat cell.
         {inner(0, 0.0f), leaf(), inner(0, 0.0f), leaf(), inner(1, 1.0f), leaf(), leaf()},
         // three times, with y = 1 twice below: flat cells inside flat cells.
-        {inner(0, 0.0f), inner(0, 0.0f), leaf(), inner(0, 0.0f), leaf(), inner(1, 1.0f), inner(1, 1.0f), leaf(),
-         leaf(), leaf(), inner(1, 1.0f), leaf(), inner(1, 1.0f), leaf(), leaf()},
+        {inner(0, 0.0f), inner(0, 0.0f), leaf(), inner(0, 0.0f), leaf(), inner(1, 1.0f), inner(1, 1.0f), leaf(), leaf(),
+         leaf(), inner(1, 1.0f), leaf(), inner(1, 1.0f), leaf(), leaf()},
         // a split on the scene face: the left cell is flat at x = -4.
         {inner(0, -4.0f), leaf(), inner(2, 0.5f), inner(0, 0.0f), leaf(), leaf(), leaf()},
     };
@@ -425,12 +440,16 @@ std::vector<Ray> flat_cell_rays(std::uint32_t seed) {
             case 2:  // crossing x = 0 at t = 1 exactly, the segment starting or ending there
                 r.org[0] = rng.chance(50) ? -1.0f : 1.0f;
                 r.dir[0] = -r.org[0];
-                if (rng.chance(50)) r.tmin = 1.0f; else r.tmax = 1.0f;
+                if (rng.chance(50))
+                    r.tmin = 1.0f;
+                else
+                    r.tmax = 1.0f;
                 break;
             case 3:  // starting on x = 0
                 r.org[0] = 0.0f;
                 break;
-            default: randomize_interval(rng, r);
+            default:
+                randomize_interval(rng, r);
         }
         if (r.dir[0] == 0.0f && r.dir[1] == 0.0f && r.dir[2] == 0.0f) r.dir[2] = 1.0f;
         rays.push_back(r);
@@ -596,9 +615,9 @@ TEST(StackVariants, FullDepthStacks) {
 
 std::vector<Ray> visit_order_rays(const TestTree& t, std::uint32_t seed) {
     std::vector<Ray> rays = grid_rays(seed, t.tree().bounds, 600);
-    for (const std::vector<Ray>& more : {grid_aimed_rays(seed + 1, t.triangles, t.tree().bounds, 600),
-                                         origin_on_plane_rays(seed + 2, t.tree(), 3, 200),
-                                         endpoint_on_plane_rays(seed + 3, t.tree(), 600)})
+    for (const std::vector<Ray>& more :
+         {grid_aimed_rays(seed + 1, t.triangles, t.tree().bounds, 600),
+          origin_on_plane_rays(seed + 2, t.tree(), 3, 200), endpoint_on_plane_rays(seed + 3, t.tree(), 600)})
         rays.insert(rays.end(), more.begin(), more.end());
     return rays;
 }
@@ -651,9 +670,7 @@ TEST(StackVariants, BranchlessVisitsWhatRecursiveDirectionVisits) {
 struct GenericDirection : StackTraversal<DirectionClassifier, ThreeValueEntries, kMaxTreeDepth> {
     static constexpr const char* name = "generic stack loop, direction order";
 };
-TEST(StackVariants, GenericLoopIsRecursiveDirection) {
-    expect_same_visits_as_recursive_direction<GenericDirection>();
-}
+TEST(StackVariants, GenericLoopIsRecursiveDirection) { expect_same_visits_as_recursive_direction<GenericDirection>(); }
 
 // recursive-origin and recursive-havran make exact decisions where recursive-direction's are
 // widened, and otherwise the same ones with the same intervals: without hits (no pruning) they
@@ -744,8 +761,8 @@ TEST(StackVariants, WorkComparedWithRecursiveDirection) {
 
 // The registry lists the variants of this file under their names.
 TEST(StackVariants, Registered) {
-    for (const char* name : {"recursive-origin", "recursive-havran", "branchless", "branchless-2v",
-                             "recursive-direction-2v"}) {
+    for (const char* name :
+         {"recursive-origin", "recursive-havran", "branchless", "branchless-2v", "recursive-direction-2v"}) {
         EXPECT_TRUE(with_variant(name, []<class V>() {})) << name;
     }
 }

@@ -79,7 +79,9 @@ struct Sketch {
     std::vector<Sketch> kids;
 };
 Sketch leaf() { return {}; }
-Sketch split(int axis, float pos, Sketch left, Sketch right) { return {axis, pos, {std::move(left), std::move(right)}}; }
+Sketch split(int axis, float pos, Sketch left, Sketch right) {
+    return {axis, pos, {std::move(left), std::move(right)}};
+}
 
 // The sketch in preorder, as testkit::make_hand_tree takes it.
 void flatten(const Sketch& s, std::vector<HandNode>& out) {
@@ -165,9 +167,8 @@ constexpr TypeList<A..., B...> concat(TypeList<A...>, TypeList<B...>) {
     return {};
 }
 
-using StacklessVariants = decltype(concat(
-    concat(TypeList<Sequential, Pushdown>{}, AllN<ShortStackRestartT>{}),
-    concat(AllN<ShortStackPushdownT>{}, AllN<StackSpillingT>{})));
+using StacklessVariants = decltype(concat(concat(TypeList<Sequential, Pushdown>{}, AllN<ShortStackRestartT>{}),
+                                          concat(AllN<ShortStackPushdownT>{}, AllN<StackSpillingT>{})));
 
 // What one variant did on one scene, summed over its rays.
 struct Totals {
@@ -214,11 +215,12 @@ bool check_ray(const TestScene& scene, const typename V::Data& data, const Ray& 
                     within_bounds(log) && within_bounds(any_log) && log.visited == ref.leaves;
     if (!ok && ++totals.failures <= 3) {
         ADD_FAILURE() << V::name << " on " << scene.name << ", ray " << describe(ray) << "\n  closest: got "
-                      << describe(got) << ", brute force " << describe(ref.closest) << "\n  any: got " << got_any.found() << ", brute force " << ref.any << "\n  steps "
-                      << log.steps() << " (any-hit " << any_log.steps() << "), restarts " << log.restarts
-                      << ", leaves " << log.leaves << ", max_steps " << V::max_steps(data) << ", nodes " << nodes
-                      << ", depth " << depth << "\n  leaves " << log.visited.size() << " vs recursive "
-                      << ref.leaves.size() << (log.visited == ref.leaves ? " (same)" : " (DIFFERENT)");
+                      << describe(got) << ", brute force " << describe(ref.closest) << "\n  any: got "
+                      << got_any.found() << ", brute force " << ref.any << "\n  steps " << log.steps() << " (any-hit "
+                      << any_log.steps() << "), restarts " << log.restarts << ", leaves " << log.leaves
+                      << ", max_steps " << V::max_steps(data) << ", nodes " << nodes << ", depth " << depth
+                      << "\n  leaves " << log.visited.size() << " vs recursive " << ref.leaves.size()
+                      << (log.visited == ref.leaves ? " (same)" : " (DIFFERENT)");
     }
     return ok;
 }
@@ -263,21 +265,21 @@ std::vector<Ray> lattice_rays(const std::vector<float>& coords, const std::vecto
 // Flat cells: two splits at x = 2 (the cells [2,2] x ...), split again in y at 1, twice
 // (a cell flat in x and y: a segment), and in z; triangles lying in those planes.
 void flat_cell_scene(TestScene& s) {
-    const Sketch sketch = split(
-        0, 2.0f,
-        split(0, 2.0f, split(1, 1.0f, leaf(), leaf()),
-              split(1, 1.0f, split(1, 1.0f, leaf(), leaf()), split(2, 3.0f, leaf(), leaf()))),
-        split(0, 2.0f, split(2, 3.0f, split(2, 3.0f, leaf(), leaf()), leaf()), split(1, 3.0f, leaf(), leaf())));
+    const Sketch sketch =
+        split(0, 2.0f,
+              split(0, 2.0f, split(1, 1.0f, leaf(), leaf()),
+                    split(1, 1.0f, split(1, 1.0f, leaf(), leaf()), split(2, 3.0f, leaf(), leaf()))),
+              split(0, 2.0f, split(2, 3.0f, split(2, 3.0f, leaf(), leaf()), leaf()), split(1, 3.0f, leaf(), leaf())));
     std::vector<Triangle> tris = {
-        {{2, 0.5f, 0.5f}, {2, 1.5f, 0.5f}, {2, 0.5f, 1.5f}},     // in the plane x = 2
-        {{2, 1, 2}, {2, 3, 2}, {2, 1, 3.5f}},                    // x = 2, edge on y = 1
-        {{0.5f, 1, 0.5f}, {3.5f, 1, 0.5f}, {2, 1, 3.5f}},        // in y = 1
-        {{1, 1, 3}, {3, 1, 3}, {2, 3, 3}},                       // in z = 3
+        {{2, 0.5f, 0.5f}, {2, 1.5f, 0.5f}, {2, 0.5f, 1.5f}},        // in the plane x = 2
+        {{2, 1, 2}, {2, 3, 2}, {2, 1, 3.5f}},                       // x = 2, edge on y = 1
+        {{0.5f, 1, 0.5f}, {3.5f, 1, 0.5f}, {2, 1, 3.5f}},           // in y = 1
+        {{1, 1, 3}, {3, 1, 3}, {2, 3, 3}},                          // in z = 3
         {{0.3f, 0.2f, 0.1f}, {3.7f, 3.5f, 0.4f}, {1, 3.9f, 3.8f}},  // general
-        {{2, 1, 2}, {2.25f, 1, 2}, {2, 1.25f, 2}},               // in z = 2, vertex on the line x=2,y=1
-        {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}},                       // degenerate (zero area)
-        {{2, 0.5f, 0.5f}, {2, 1.5f, 0.5f}, {2, 0.5f, 1.5f}},     // duplicate of 0
-        {{2, 2, 1}, {2, 2, 1}, {2, 2, 1}},                       // a point in the flat cell
+        {{2, 1, 2}, {2.25f, 1, 2}, {2, 1.25f, 2}},                  // in z = 2, vertex on the line x=2,y=1
+        {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}},                          // degenerate (zero area)
+        {{2, 0.5f, 0.5f}, {2, 1.5f, 0.5f}, {2, 0.5f, 1.5f}},        // duplicate of 0
+        {{2, 2, 1}, {2, 2, 1}, {2, 2, 1}},                          // a point in the flat cell
     };
     make_hand_scene(s, "flat cells", sketch, Box{{0, 0, 0}, {4, 4, 4}}, std::move(tris));
 }
@@ -286,9 +288,8 @@ void flat_cell_scene(TestScene& s) {
 // both children are the same flat cell, so every ray's exit from one equals its entry
 // into the other.
 void zero_extent_scene(TestScene& s) {
-    const Sketch sketch =
-        split(0, 2.0f, split(2, 1.0f, split(1, 2.0f, leaf(), leaf()), split(2, 1.0f, leaf(), leaf())),
-              split(1, 1.0f, leaf(), split(2, 1.0f, leaf(), split(0, 3.0f, leaf(), leaf()))));
+    const Sketch sketch = split(0, 2.0f, split(2, 1.0f, split(1, 2.0f, leaf(), leaf()), split(2, 1.0f, leaf(), leaf())),
+                                split(1, 1.0f, leaf(), split(2, 1.0f, leaf(), split(0, 3.0f, leaf(), leaf()))));
     std::vector<Triangle> tris = {
         {{0.5f, 0.5f, 1}, {1.5f, 0.5f, 1}, {0.5f, 3.5f, 1}},
         {{2, 0, 1}, {4, 0, 1}, {2, 4, 1}},
@@ -497,7 +498,8 @@ TEST(StacklessVariants, MechanismsOnFlatChain) {
     const std::vector<Ray> rays = lattice_rays({-1, 1, 2, 3, 5}, {0}, {kInf});
     [&]<std::uint32_t... N>(std::integer_sequence<std::uint32_t, N...>) {
         (check_mechanisms<N + 1>(s, rays, true), ...);
-    }(std::make_integer_sequence<std::uint32_t, 8>{});
+    }
+    (std::make_integer_sequence<std::uint32_t, 8>{});
 }
 
 // Depth 4: stacks of 4..8 entries never overflow, so they never restart.
@@ -508,7 +510,8 @@ TEST(StacklessVariants, MechanismsOnShallowFlatCells) {
     const std::vector<Ray> rays = lattice_rays({-1, 1, 2, 3, 5}, {0}, {kInf});
     [&]<std::uint32_t... N>(std::integer_sequence<std::uint32_t, N...>) {
         (check_mechanisms<N + 1>(s, rays, false), ...);
-    }(std::make_integer_sequence<std::uint32_t, 8>{});
+    }
+    (std::make_integer_sequence<std::uint32_t, 8>{});
 }
 
 TEST(StacklessVariants, MechanismsOnRandomScene) {
@@ -517,7 +520,8 @@ TEST(StacklessVariants, MechanismsOnRandomScene) {
     const std::vector<Ray> rays = grid_rays(4, 1000);
     [&]<std::uint32_t... N>(std::integer_sequence<std::uint32_t, N...>) {
         (check_mechanisms<N + 1>(s, rays, true), ...);
-    }(std::make_integer_sequence<std::uint32_t, 8>{});
+    }
+    (std::make_integer_sequence<std::uint32_t, 8>{});
 }
 
 // A ray running inside the flat cells of the chain: in the plane x = 2 (direction 0 in
@@ -526,10 +530,9 @@ TEST(StacklessVariants, RaysInsideAndAcrossFlatCellsTerminate) {
     TestScene s;
     flat_chain_scene(s);
     const std::vector<Ray> rays = {
-        {{2, -1, 2}, {0, 1, 0}, 0, kInf},       {{2, 5, 2}, {-0.0f, -1, 0}, 0, kInf},
-        {{2, 2, 2}, {0, 0, 1}, 0, kInf},        {{2, 2, 2}, {0.0f, -0.0f, -1}, 0, kInf},
-        {{-1, 1.5f, 2}, {1, 0, 0}, 0, kInf},    {{5, 2, 2}, {-1, 0, 0}, 0, kInf},
-        {{0, 0, 0}, {1, 1, 1}, 0, kInf},        {{2, 2, 0}, {0, 0, 1}, 1, 1},
+        {{2, -1, 2}, {0, 1, 0}, 0, kInf},        {{2, 5, 2}, {-0.0f, -1, 0}, 0, kInf}, {{2, 2, 2}, {0, 0, 1}, 0, kInf},
+        {{2, 2, 2}, {0.0f, -0.0f, -1}, 0, kInf}, {{-1, 1.5f, 2}, {1, 0, 0}, 0, kInf},  {{5, 2, 2}, {-1, 0, 0}, 0, kInf},
+        {{0, 0, 0}, {1, 1, 1}, 0, kInf},         {{2, 2, 0}, {0, 0, 1}, 1, 1},
     };
     for_each_type(StacklessVariants{}, [&]<class V>() {
         const auto p = prepared<V>(s.tree);

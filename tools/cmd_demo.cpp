@@ -62,7 +62,8 @@ int cmd_demo(const std::vector<std::string>& args) {
     const TreeSummary tree = summarize(scene, config);
     print_tree_summary(out, tree, true);
 
-    const View view = trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
+    const View view =
+        trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
     const std::vector<WrittenImage> images{
         write_image(shade_view(scene, variant, view, Shade::normal), out_path, Shade::normal, metric),
         write_image(shade_view(scene, variant, view, Shade::cost, metric), cost_path, Shade::cost, metric)};

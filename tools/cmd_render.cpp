@@ -15,22 +15,23 @@
 namespace kdtrav::tool {
 
 int cmd_render(const std::vector<std::string>& args) {
-    const CommandSpec spec{"render",
-                           {"MESH"},
-                           1,
-                           "Render MESH to a PNG image with primary rays from a camera framing the model.",
-                           {{"--out", "-o", "FILE.png", "image file to write", true},
-                            {"--size", "", "WxH", "image size (default 800x600)"},
-                            variant_option(),
-                            shade_option(),
-                            cost_option(),
-                            method_option(),
-                            json_option()},
-                           "--shade cost colors every pixel by its ray's traversal work with the chosen variant, from\n"
-                           "the image's minimum to its 99th percentile (viridis: dark blue low, yellow high; higher\n"
-                           "counts share the top color and the legend's top label reads N+), with a legend bar in the\n"
-                           "bottom-left corner. Steps are inner nodes plus leaves entered (what the step bounds limit);\n"
-                           "tests are ray/triangle intersection tests. --cost applies to --shade cost only."};
+    const CommandSpec spec{
+        "render",
+        {"MESH"},
+        1,
+        "Render MESH to a PNG image with primary rays from a camera framing the model.",
+        {{"--out", "-o", "FILE.png", "image file to write", true},
+         {"--size", "", "WxH", "image size (default 800x600)"},
+         variant_option(),
+         shade_option(),
+         cost_option(),
+         method_option(),
+         json_option()},
+        "--shade cost colors every pixel by its ray's traversal work with the chosen variant, from\n"
+        "the image's minimum to its 99th percentile (viridis: dark blue low, yellow high; higher\n"
+        "counts share the top color and the legend's top label reads N+), with a legend bar in the\n"
+        "bottom-left corner. Steps are inner nodes plus leaves entered (what the step bounds limit);\n"
+        "tests are ray/triangle intersection tests. --cost applies to --shade cost only."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
@@ -45,7 +46,8 @@ int cmd_render(const std::vector<std::string>& args) {
 
     const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
     const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    const View view = trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
+    const View view =
+        trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
     const std::vector<WrittenImage> images{
         write_image(shade_view(scene, variant, view, shade, metric), out_path, shade, metric)};
 

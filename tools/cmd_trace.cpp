@@ -64,8 +64,8 @@ int cmd_trace(const std::vector<std::string>& args) {
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
     t.add_row({"build time", fixed(scene.build_seconds, 3) + " s wall"});
     t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
-    t.add_row({"rays per second",
-               fixed(mrays(seconds.cpu), 3) + " M (CPU), " + fixed(mrays(seconds.wall), 3) + " M (wall)"});
+    t.add_row(
+        {"rays per second", fixed(mrays(seconds.cpu), 3) + " M (CPU), " + fixed(mrays(seconds.wall), 3) + " M (wall)"});
     t.add_row({"hit file", out_path});
     t.print(text_stream(parsed));
     if (wants_json(parsed)) {

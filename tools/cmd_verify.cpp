@@ -165,9 +165,9 @@ int verify_with(const support::Mesh& mesh, const Request& request) {
     if (!checker.built()) throw Failure(mesh.name + ": " + checker.build_error());
     const auto names = verify::Checker<List>::variant_names();
     out << "verify: " << mesh.name << ", " << count(mesh.triangles.size()) << " triangles, "
-              << count(checker.scene().tree().nodes.size()) << " nodes, depth " << checker.scene().tree().depth
-              << "; " << names.size() << " variant(s), " << count(ray_count) << " rays, seed " << seed << ", " << threads
-              << " thread(s)\n";
+        << count(checker.scene().tree().nodes.size()) << " nodes, depth " << checker.scene().tree().depth << "; "
+        << names.size() << " variant(s), " << count(ray_count) << " rays, seed " << seed << ", " << threads
+        << " thread(s)\n";
 
     Seconds seconds;
     seconds.build = since(start);
@@ -201,21 +201,21 @@ int verify_with(const support::Mesh& mesh, const Request& request) {
     }
     table.print(out);
     out << "RC (builder): " << count(builder.checked[static_cast<int>(Property::RC)]) << " leaf/triangle pairs, "
-              << count(builder.violated[static_cast<int>(Property::RC)]) << " violations; PR: "
-              << count(builder.violated[static_cast<int>(Property::PR)]) << " refusals\n";
+        << count(builder.violated[static_cast<int>(Property::RC)])
+        << " violations; PR: " << count(builder.violated[static_cast<int>(Property::PR)]) << " refusals\n";
     out << "queries count closest-hit and any-hit runs of each ray (T is checked for both)\n"
-              << "wall time: build and prepare " << fixed(seconds.build, 1) << " s, RC and PR " << fixed(seconds.tree, 1)
-              << " s, rays " << fixed(seconds.rays, 1) << " s (" << fixed(1e3 * seconds.rays / ray_count, 2)
-              << " ms per ray, all variants)\n";
+        << "wall time: build and prepare " << fixed(seconds.build, 1) << " s, RC and PR " << fixed(seconds.tree, 1)
+        << " s, rays " << fixed(seconds.rays, 1) << " s (" << fixed(1e3 * seconds.rays / ray_count, 2)
+        << " ms per ray, all variants)\n";
     if (request.json) write_json(std::cout, mesh, request, names, builder, per_variant, violations, seconds);
     if (violations == 0) {
         out << "no violations\n";
         return kExitOk;
     }
-    out << violations << " violation(s). Reproduce with: kdtrav verify "
-              << (mesh_arg.empty() ? "" : mesh_arg + " ") << "--variant " << variant_arg << " --rays " << ray_count
-              << " --seed " << seed << "\nFirst violations (rays as C++ initialisers, hexfloats):\n"
-              << builder.summary();
+    out << violations << " violation(s). Reproduce with: kdtrav verify " << (mesh_arg.empty() ? "" : mesh_arg + " ")
+        << "--variant " << variant_arg << " --rays " << ray_count << " --seed " << seed
+        << "\nFirst violations (rays as C++ initialisers, hexfloats):\n"
+        << builder.summary();
     for (const auto& t : per_variant)
         for (const auto& v : t.violations)
             out << "[" << verify::property_name(v.property) << "] " << v.variant << ": " << v.detail << "\n";

@@ -66,8 +66,8 @@ inline int text_width(std::string_view s, int scale) {
 // characters outside the font are left blank.
 inline void draw_text(support::Image& image, int x, int y, std::string_view s, Rgb c, int scale) {
     for (std::size_t k = 0; k < s.size(); ++k) {
-        const Glyph* glyph = std::find_if(std::begin(kLegendFont), std::end(kLegendFont),
-                                          [&](const Glyph& g) { return g.c == s[k]; });
+        const Glyph* glyph =
+            std::find_if(std::begin(kLegendFont), std::end(kLegendFont), [&](const Glyph& g) { return g.c == s[k]; });
         if (glyph == std::end(kLegendFont)) continue;
         const int left = x + static_cast<int>(k) * kGlyphAdvance * scale;
         for (int row = 0; row < kGlyphHeight; ++row)

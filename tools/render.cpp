@@ -75,7 +75,8 @@ void shade_cost(const support::BuiltScene& scene, std::string_view variant, cons
                 Rendered& out) {
     const std::vector<TraversalStats> stats = trace_stats(scene, variant, view.rays);
     std::vector<std::uint64_t> cost(stats.size());
-    std::transform(stats.begin(), stats.end(), cost.begin(), [&](const TraversalStats& s) { return cost_of(s, metric); });
+    std::transform(stats.begin(), stats.end(), cost.begin(),
+                   [&](const TraversalStats& s) { return cost_of(s, metric); });
     out.cost = cost_range(cost);
     const CostRange& r = out.cost;
     const double range = r.scale_max > r.min ? static_cast<double>(r.scale_max - r.min) : 1.0;

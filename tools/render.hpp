@@ -38,7 +38,7 @@ OptionSpec cost_option();
 Shade shade_from(const ParsedArgs& args, Shade fallback);
 CostMetric cost_metric_from(const ParsedArgs& args, Shade shade);
 const char* cost_metric_name(CostMetric metric);  // "steps", "tests": the legend's label
-const char* shade_name(Shade shade);               // "normal", "distance", "cost"
+const char* shade_name(Shade shade);              // "normal", "distance", "cost"
 
 // The camera's primary rays and their closest hits.
 struct View {

@@ -72,9 +72,10 @@ int run(int argc, char** argv) {
     Tally total;
     std::uint64_t domain = 0, checked_rays = 0;
     const auto scenes = edge_case_scenes();
-    std::printf("exhaustive: %zu scenes x %zu variants; origins and directions in "
-                "{-1,-1/2,-0,0,1/2,1}^3, intervals on cell boundaries\n",
-                std::min(scenes.size(), max_scenes), Variants::size);
+    std::printf(
+        "exhaustive: %zu scenes x %zu variants; origins and directions in "
+        "{-1,-1/2,-0,0,1/2,1}^3, intervals on cell boundaries\n",
+        std::min(scenes.size(), max_scenes), Variants::size);
     for (std::size_t s = 0; s < scenes.size() && s < max_scenes; ++s) {
         const Checker<> checker(scenes[s].triangles);
         if (!checker.built()) {
@@ -106,8 +107,8 @@ int run(int argc, char** argv) {
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("domain size: %llu rays (%llu checked) x %zu variants = %llu queries of each kind; %.1f s\n",
-                static_cast<unsigned long long>(domain), static_cast<unsigned long long>(checked_rays),
-                Variants::size, static_cast<unsigned long long>(checked_rays * Variants::size), seconds);
+                static_cast<unsigned long long>(domain), static_cast<unsigned long long>(checked_rays), Variants::size,
+                static_cast<unsigned long long>(checked_rays * Variants::size), seconds);
     std::printf("%s", total.summary().c_str());
     if (!total.ok()) {
         std::printf("exhaustive check FAILED: %llu violations\n",

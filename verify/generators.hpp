@@ -43,14 +43,13 @@ inline rc::Gen<float> grid_value() {
 }
 
 inline rc::Gen<Vec3> grid_point() {
-    return g::apply([](float x, float y, float z) { return Vec3{x, y, z}; }, grid_value(), grid_value(),
-                    grid_value());
+    return g::apply([](float x, float y, float z) { return Vec3{x, y, z}; }, grid_value(), grid_value(), grid_value());
 }
 
 // A scene scale: mostly 1, sometimes tiny or huge (powers of two keep the grid exact).
 inline rc::Gen<float> scene_scale() {
-    return g::weightedOneOf<float>({{6, g::just(1.0f)},
-                                    {1, g::element(0x1p-100f, 0x1p-60f, 0x1p-20f, 0x1p20f, 0x1p60f, 0x1p96f)}});
+    return g::weightedOneOf<float>(
+        {{6, g::just(1.0f)}, {1, g::element(0x1p-100f, 0x1p-60f, 0x1p-20f, 0x1p20f, 0x1p60f, 0x1p96f)}});
 }
 
 // A vector of lo..hi-1 elements (RapidCheck's container takes a fixed count).
@@ -64,8 +63,11 @@ inline Triangle scaled(Triangle t, float s) { return {t.v0 * s, t.v1 * s, t.v2 *
 
 // One triangle: general, axis-aligned (flat in one axis), or degenerate.
 inline rc::Gen<Triangle> triangle() {
-    auto general = g::apply([](Vec3 a, Vec3 b, Vec3 c) { return Triangle{a, b, c}; }, grid_point(), grid_point(),
-                            grid_point());
+    auto general = g::apply(
+        [](Vec3 a, Vec3 b, Vec3 c) {
+            return Triangle{a, b, c};
+        },
+        grid_point(), grid_point(), grid_point());
     auto axis_aligned = g::apply(
         [](Triangle t, int axis) {
             t.v1[axis] = t.v0[axis];
@@ -97,8 +99,7 @@ inline rc::Gen<std::vector<Triangle>> part() {
             for (auto& t : ts) t.v0[axis] = t.v1[axis] = t.v2[axis] = plane;
             return ts;
         },
-        vector_of<Triangle>(2, 5, triangle()), g::inRange(0, 3),
-        grid_value());
+        vector_of<Triangle>(2, 5, triangle()), g::inRange(0, 3), grid_value());
     return g::weightedOneOf<std::vector<Triangle>>({{5, single}, {1, box}, {2, stack}});
 }
 
@@ -115,8 +116,7 @@ inline rc::Gen<std::vector<Triangle>> scene() {
             for (auto& t : out) t = scaled(t, scale);
             return out;
         },
-        vector_of<std::vector<Triangle>>(1, 5, part()),
-        vector_of<std::size_t>(0, 3, g::inRange<std::size_t>(0, 64)),
+        vector_of<std::vector<Triangle>>(1, 5, part()), vector_of<std::size_t>(0, 3, g::inRange<std::size_t>(0, 64)),
         scene_scale());
 }
 
@@ -165,11 +165,11 @@ inline rc::Gen<Vec3> scene_point(const std::vector<Triangle>& s) {
 // and magnitudes outside the trusted range of 1/d.
 // `extreme_weight` 0 leaves out magnitudes below 2^-20 and above 2^30.
 inline rc::Gen<float> direction_component(int extreme_weight = 1) {
-    auto common = g::weightedOneOf<float>({{3, g::element(0.0f, -0.0f)},
-                                           {4, g::element(1.0f, -1.0f, 0.5f, -0.5f, 2.0f, -2.0f)},
-                                           {2, g::map(g::resize(100, g::inRange(-9, 10)),
-                                                      [](int k) { return static_cast<float>(2 * k + 1) / 3.0f; })},
-                                           {1, g::element(0x1p-20f, -0x1p-20f, 0x1p30f)}});
+    auto common = g::weightedOneOf<float>(
+        {{3, g::element(0.0f, -0.0f)},
+         {4, g::element(1.0f, -1.0f, 0.5f, -0.5f, 2.0f, -2.0f)},
+         {2, g::map(g::resize(100, g::inRange(-9, 10)), [](int k) { return static_cast<float>(2 * k + 1) / 3.0f; })},
+         {1, g::element(0x1p-20f, -0x1p-20f, 0x1p30f)}});
     if (extreme_weight == 0) return common;
     return g::weightedOneOf<float>(
         {{9, common},
@@ -181,8 +181,11 @@ inline Vec3 nonzero(Vec3 d) { return d == Vec3{} ? Vec3{1, 0, 0} : d; }
 // A ray through the scene, biased to coincidences. Some aim at scene points (through
 // vertices and along edges); tmin and tmax sometimes sit on a plane through a vertex.
 inline rc::Gen<Ray> ray(const std::vector<Triangle>& s) {
-    auto free_dir = g::map(g::apply([](float x, float y, float z) { return Vec3{x, y, z}; }, direction_component(),
-                                    direction_component(), direction_component()),
+    auto free_dir = g::map(g::apply(
+                               [](float x, float y, float z) {
+                                   return Vec3{x, y, z};
+                               },
+                               direction_component(), direction_component(), direction_component()),
                            nonzero);
     auto axis_dir = g::apply(
         [](int axis, bool neg, bool z1, bool z2) {
@@ -192,10 +195,16 @@ inline rc::Gen<Ray> ray(const std::vector<Triangle>& s) {
         },
         g::inRange(0, 3), g::arbitrary<bool>(), g::arbitrary<bool>(), g::arbitrary<bool>());
     auto o = scene_point(s);
-    auto aimed = g::apply([](Vec3 org, Vec3 target) { return std::pair{org, nonzero(target - org)}; }, o,
-                          scene_point(s));
-    auto free = g::apply([](Vec3 org, Vec3 d) { return std::pair{org, d}; }, o,
-                         g::weightedOneOf<Vec3>({{3, free_dir}, {1, axis_dir}}));
+    auto aimed = g::apply(
+        [](Vec3 org, Vec3 target) {
+            return std::pair{org, nonzero(target - org)};
+        },
+        o, scene_point(s));
+    auto free = g::apply(
+        [](Vec3 org, Vec3 d) {
+            return std::pair{org, d};
+        },
+        o, g::weightedOneOf<Vec3>({{3, free_dir}, {1, axis_dir}}));
     auto od = g::weightedOneOf<std::pair<Vec3, Vec3>>({{1, free}, {1, aimed}});
     // Interval ends: 0 / inf, or the computed distance to the plane of a scene point.
     auto bound = g::weightedOneOf<int>({{4, g::just(-1)}, {1, g::inRange(0, 3)}});

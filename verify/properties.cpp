@@ -24,16 +24,26 @@ using oracle::Rational;
 
 const char* property_name(Property p) {
     switch (p) {
-        case Property::SC: return "SC";
-        case Property::RC: return "RC";
-        case Property::PC: return "PC";
-        case Property::D: return "D";
-        case Property::W: return "W";
-        case Property::T: return "T";
-        case Property::AH: return "AH";
-        case Property::BR: return "BR";
-        case Property::BT: return "BT";
-        case Property::PR: return "PR";
+        case Property::SC:
+            return "SC";
+        case Property::RC:
+            return "RC";
+        case Property::PC:
+            return "PC";
+        case Property::D:
+            return "D";
+        case Property::W:
+            return "W";
+        case Property::T:
+            return "T";
+        case Property::AH:
+            return "AH";
+        case Property::BR:
+            return "BR";
+        case Property::BT:
+            return "BT";
+        case Property::PR:
+            return "PR";
     }
     return "?";
 }
@@ -130,7 +140,7 @@ void TreeContext::check_references(Tally& tally) const {
 struct RayContext::Memo {
     const TreeContext* tree = nullptr;
     Ray ray;
-    std::unordered_map<std::uint32_t, Interval> leaf_interval;  // cell ∩ [tmin, +inf)
+    std::unordered_map<std::uint32_t, Interval> leaf_interval;    // cell ∩ [tmin, +inf)
     std::map<std::uint32_t, std::vector<std::uint32_t>> touched;  // by t_stop bits
     std::map<std::pair<std::uint32_t, std::uint32_t>, bool> touches_prim;
 
@@ -140,8 +150,8 @@ struct RayContext::Memo {
         auto it = leaf_interval.find(leaf);
         if (it == leaf_interval.end())
             it = leaf_interval
-                     .emplace(leaf, oracle::box_parameters(segment(std::numeric_limits<float>::infinity()),
-                                                           tree->cell(leaf)))
+                     .emplace(leaf,
+                              oracle::box_parameters(segment(std::numeric_limits<float>::infinity()), tree->cell(leaf)))
                      .first;
         return it->second;
     }
@@ -192,7 +202,10 @@ struct RayContext::Memo {
 };
 
 RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside)
-    : tree_(tree), ray_(ray), well_formed_(is_well_formed(ray)), from_inside_(from_inside),
+    : tree_(tree),
+      ray_(ray),
+      well_formed_(is_well_formed(ray)),
+      from_inside_(from_inside),
       memo_(std::make_unique<Memo>()) {
     memo_->tree = &tree;
     memo_->ray = ray;
@@ -264,8 +277,8 @@ struct Judge {
         leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
         for (const std::uint32_t leaf : leaves) {
             if (leaf >= tree.tree().nodes.size() || !tree.tree().nodes[leaf].is_leaf()) {
-                tally.violate(Property::SC, run.name, where(query) + ": visited node " + std::to_string(leaf) +
-                                                          " is not a leaf");
+                tally.violate(Property::SC, run.name,
+                              where(query) + ": visited node " + std::to_string(leaf) + " is not a leaf");
                 return;
             }
             const Interval& j = memo.cell_interval(leaf);
@@ -328,8 +341,8 @@ struct Judge {
             const std::uint32_t prim = touched[k];
             const auto contact = oracle::first_contact(memo.segment(t_stop), tree.triangles()[prim]);
             tally.violate(Property::PC, run.name,
-                          where(query) + ": answer " + describe(q.hit) + "; triangle " + std::to_string(prim) +
-                              " " + describe(tree.triangles()[prim]) + " touches the segment at t = " +
+                          where(query) + ": answer " + describe(q.hit) + "; triangle " + std::to_string(prim) + " " +
+                              describe(tree.triangles()[prim]) + " touches the segment at t = " +
                               (contact ? oracle::to_string(*contact) : "?") + " but was never tested");
             return;
         }
@@ -363,8 +376,8 @@ struct Judge {
         const Hit& a = run.any.hit;
         const Hit& c = run.closest.hit;
         if (a.found() && !(a.prim < tree.triangles().size() && same_hit(float_test(a.prim), a))) {
-            tally.violate(Property::AH, run.name, where("any") + ": answer " + describe(a) +
-                                                      " is not the float test's hit of that triangle");
+            tally.violate(Property::AH, run.name,
+                          where("any") + ": answer " + describe(a) + " is not the float test's hit of that triangle");
             return;
         }
         if (!a.found() && !same_bits(a.t, ray().tmax)) {
@@ -410,8 +423,7 @@ struct Judge {
 
 }  // namespace
 
-void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun& run, PropertyMask mask,
-               Tally& tally) {
+void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun& run, PropertyMask mask, Tally& tally) {
     Judge{tree, ray, ray.memo(), run, mask, tally}.all();
 }
 
@@ -434,8 +446,9 @@ void check_bad_triangles(std::span<const Triangle> triangles, Tally& tally) {
     const BuildResult r = build(triangles, arena);
     if (first_bad < 0) {
         if (r.status != Status::ok)
-            tally.violate(Property::BT, "builder",
-                          std::string("valid triangles rejected: ") + status_name(r.status) + " " + describe(triangles));
+            tally.violate(
+                Property::BT, "builder",
+                std::string("valid triangles rejected: ") + status_name(r.status) + " " + describe(triangles));
         return;
     }
     if (r.status != Status::invalid_triangle || r.bad_triangle != first_bad || r.reason == InvalidTriangle::none ||

@@ -62,7 +62,7 @@ struct Violation {
 // Queries checked, violations found, and exemptions used, per property.
 struct Tally {
     std::array<std::uint64_t, kPropertyCount> checked{}, violated{};
-    std::uint64_t d_exemptions = 0;  // D differences excused by the oracle
+    std::uint64_t d_exemptions = 0;     // D differences excused by the oracle
     std::vector<Violation> violations;  // the first few, with details
     static constexpr std::size_t kKeep = 16;
 
@@ -216,8 +216,7 @@ private:
 };
 
 // Judges one variant's run of the ray of `ray` (closest-hit and any-hit).
-void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun& run, PropertyMask mask,
-               Tally& tally);
+void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun& run, PropertyMask mask, Tally& tally);
 
 // PR: a variant refused a tree the builder made.
 void report_prepare_failure(const std::string& variant, Status status, Tally& tally);
@@ -276,11 +275,7 @@ public:
         if (!built_ok_) return;
         if (mask.has(Property::RC)) tree_->check_references(tally);
         if (mask.has(Property::PR)) {
-            std::apply(
-                [&](const auto&... p) {
-                    (check_prepared(p, tally), ...);
-                },
-                prepared_->prepared);
+            std::apply([&](const auto&... p) { (check_prepared(p, tally), ...); }, prepared_->prepared);
         }
     }
 

@@ -42,9 +42,7 @@ inline std::string result_message(const rc::detail::TestResult& result) {
     return s.str();
 }
 
-inline bool failed(const rc::detail::TestResult& result) {
-    return result.template is<rc::detail::FailureResult>();
-}
+inline bool failed(const rc::detail::TestResult& result) { return result.template is<rc::detail::FailureResult>(); }
 
 // Fails the property (RapidCheck shrinks from here) with every violation found.
 inline void assert_clean(const Tally& tally) {

@@ -60,15 +60,11 @@ TYPED_TEST(Contract, PrimitiveCoverage) {
 TYPED_TEST(Contract, AgreesWithBruteForce) {
     ray_property<TypeParam>(PropertyMask::only(Property::D), general_rays, 1.0, "D");
 }
-TYPED_TEST(Contract, Terminates) {
-    ray_property<TypeParam>(PropertyMask::only(Property::T), general_rays, 1.0, "T");
-}
+TYPED_TEST(Contract, Terminates) { ray_property<TypeParam>(PropertyMask::only(Property::T), general_rays, 1.0, "T"); }
 TYPED_TEST(Contract, AnyHitConsistent) {
     ray_property<TypeParam>(PropertyMask::only(Property::AH), general_rays, 1.0, "AH");
 }
-TYPED_TEST(Contract, BadRaysMiss) {
-    ray_property<TypeParam>(PropertyMask::only(Property::BR), bad_rays, 0.5, "BR");
-}
+TYPED_TEST(Contract, BadRaysMiss) { ray_property<TypeParam>(PropertyMask::only(Property::BR), bad_rays, 0.5, "BR"); }
 
 // Whether the exact first contact of the ray with the mesh is at most FLT_MAX.
 bool hit_representable(const std::vector<Triangle>& mesh, const Ray& ray) {
@@ -91,10 +87,12 @@ void watertight(bool extreme, double share) {
             RC_ASSERT(checker.built());
             const auto dirs = *gen::vector_of<Vec3>(
                 1, kRaysPerCase + 1,
-                rc::gen::map(rc::gen::apply([](float x, float y, float z) { return Vec3{x, y, z}; },
-                                            gen::direction_component(extreme ? 3 : 0),
-                                            gen::direction_component(extreme ? 3 : 0),
-                                            gen::direction_component(extreme ? 3 : 0)),
+                rc::gen::map(rc::gen::apply(
+                                 [](float x, float y, float z) {
+                                     return Vec3{x, y, z};
+                                 },
+                                 gen::direction_component(extreme ? 3 : 0), gen::direction_component(extreme ? 3 : 0),
+                                 gen::direction_component(extreme ? 3 : 0)),
                              gen::nonzero));
             Tally tally;
             const PropertyMask mask{(1u << static_cast<int>(Property::W)) | (1u << static_cast<int>(Property::T))};

@@ -92,7 +92,7 @@ void BinnedSah::bin_node(const PendingNode& node, SplitCandidate& best) const {
     const float traversal = config_.traversal_cost, intersection = config_.intersection_cost;
     const float empty_bonus = config_.empty_bonus;
     const float inv_bins = 1.0f / static_cast<float>(bins);
-    float* const left_of = sah_;             // [k]: extents starting below boundary k
+    float* const left_of = sah_;              // [k]: extents starting below boundary k
     float* const right_of = sah_ + kMaxBins;  // [k]: extents ending above it
     float* const cost = sah_ + 2 * kMaxBins;
     float best_cost = 0.0f;

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <span>
 
-#include "mesh_source.hpp"
 #include "build_driver.hpp"
+#include "mesh_source.hpp"
 
 namespace kdtrav::detail {
 

@@ -102,7 +102,7 @@ std::size_t max_references(std::size_t n, const BuildConfig& config) {
 std::size_t required_bytes(std::size_t n, const BuildConfig& config) {
     if (n > kMaxTriangles) return 0;
     const std::uint64_t bytes = (config.method == SplitMethod::binned ? measure<detail::BinnedSah>(n, config)
-                                                                        : measure<detail::EventSweep>(n, config)) +
+                                                                      : measure<detail::EventSweep>(n, config)) +
                                 7;  // room to align the arena's start
     return bytes <= static_cast<std::size_t>(-1) ? static_cast<std::size_t>(bytes) : static_cast<std::size_t>(-1);
 }
@@ -127,8 +127,7 @@ BuildResult build_from(detail::MeshSource triangles, std::span<std::byte> arena,
         bounds.extend(detail::triangle_bounds(t));
     }
     if (triangles.size() == 0) bounds = Box{Vec3{}, Vec3{}};  // one empty leaf at a point
-    if (config.method == SplitMethod::binned)
-        return build_with<detail::BinnedSah>(triangles, arena, config, bounds);
+    if (config.method == SplitMethod::binned) return build_with<detail::BinnedSah>(triangles, arena, config, bounds);
     return build_with<detail::EventSweep>(triangles, arena, config, bounds);
 }
 
@@ -143,7 +142,8 @@ BuildResult build(const IndexedMesh& mesh, std::span<std::byte> arena, const Bui
     if (mesh.size() > kMaxTriangles) return failed(Status::too_many_triangles);
     for (std::size_t i = 0; i < mesh.size(); ++i)
         for (const std::uint32_t v : mesh.triangles[i])
-            if (v >= mesh.vertices.size()) return failed(Status::invalid_triangle, i, InvalidTriangle::index_out_of_range);
+            if (v >= mesh.vertices.size())
+                return failed(Status::invalid_triangle, i, InvalidTriangle::index_out_of_range);
     return build_from(mesh, arena, config);
 }
 

@@ -42,8 +42,8 @@ inline BuildLimits build_limits(std::size_t n, const BuildConfig& config) {
 struct PendingNode {
     std::uint32_t parent;  // inner node to patch with this node's index, or kNoParent
     std::uint32_t depth;
-    std::uint32_t count;   // triangles
-    std::uint32_t base;    // where the Primitives keep this node's data
+    std::uint32_t count;  // triangles
+    std::uint32_t base;   // where the Primitives keep this node's data
     // References this subtree may hold at most. The root gets the whole budget and a
     // split divides its node's allowance between the children in proportion to their
     // triangle counts, so a tight budget coarsens the tree evenly instead of turning
@@ -131,9 +131,14 @@ private:
         const double left_weight =
             total > 0 ? node.weight * static_cast<double>(c.left_count) / static_cast<double>(total) : node.weight / 2;
         const std::uint32_t depth = node.depth + 1;
-        out_.pending[pending_count_++] = {index,       depth,      c.right_count, c.right_base,
-                                          node.allowance - left_allowance, right_cell, node.weight - left_weight};
-        out_.pending[pending_count_++] = {kNoParent, depth,     c.left_count, c.left_base,
+        out_.pending[pending_count_++] = {index,
+                                          depth,
+                                          c.right_count,
+                                          c.right_base,
+                                          node.allowance - left_allowance,
+                                          right_cell,
+                                          node.weight - left_weight};
+        out_.pending[pending_count_++] = {kNoParent,      depth,     c.left_count, c.left_base,
                                           left_allowance, left_cell, left_weight};
     }
 

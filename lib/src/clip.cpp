@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "kdtrav/detail/float_bounds.hpp"
 #include "clip.hpp"
+#include "kdtrav/detail/float_bounds.hpp"
 
 namespace kdtrav::detail {
 namespace {
@@ -154,7 +154,9 @@ Box clip_prepared(const PreparedTriangle& t, const Box& cell) {
 
 }  // namespace
 
-Box clipped_bounds(const Triangle& triangle, const Box& cell) { return clip_prepared(PreparedTriangle(triangle), cell); }
+Box clipped_bounds(const Triangle& triangle, const Box& cell) {
+    return clip_prepared(PreparedTriangle(triangle), cell);
+}
 
 void clipped_bounds(const Triangle& triangle, const Box& left_cell, const Box& right_cell, Box& left, Box& right) {
     const PreparedTriangle t(triangle);

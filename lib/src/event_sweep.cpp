@@ -52,7 +52,9 @@ constexpr float next_down(float x) {
     const std::uint32_t down = (b >> 31) ? b + 1 : (b == 0 ? 0x80000001u : b - 1);
     return std::bit_cast<float>(down);
 }
-constexpr bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
+constexpr bool same_bits(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
 constexpr bool steps_agree(float x) {
     return same_bits(next_up(x), step_up(x, 1)) && same_bits(next_down(x), step_down(x, 1));
 }
@@ -102,9 +104,7 @@ void radix_sort_by_position(Event* data, Event* buffer, std::uint32_t count, std
 }
 
 // (a < b) for events, without branches.
-bool event_less(const Event& a, const Event& b) {
-    return (a.pos < b.pos) | ((a.pos == b.pos) & (a.packed < b.packed));
-}
+bool event_less(const Event& a, const Event& b) { return (a.pos < b.pos) | ((a.pos == b.pos) & (a.packed < b.packed)); }
 
 // Best split along one axis by a sweep over its sorted events. Under the closed-cell
 // rule a plane at q has on its left every triangle whose extent starts at or before q,
@@ -156,8 +156,7 @@ void sweep_axis(const Event* events, std::uint32_t count, const Box& cell, int a
             const float next_below = next_down(next);
             if (next_below == above) {
                 skip_next_below = true;  // one plane in the gap: the same cost twice
-            } else if (left != right &&
-                       static_cast<double>(next_below) - static_cast<double>(above) > wide) {
+            } else if (left != right && static_cast<double>(next_below) - static_cast<double>(above) > wide) {
                 if (left < right)
                     skip_above = inside_open_slab(cell, axis, next_below);
                 else
@@ -317,8 +316,8 @@ void EventSweep::merge_children(const Event* parent, std::uint32_t count, Event*
 //   at:     every event marks both (an end here belongs to a triangle that started at or
 //           before the plane).
 // A triangle still marked both is a straddler; its start lies before or at the plane.
-EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCandidate& split,
-                                          const Box& left_cell, const Box& right_cell) {
+EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
+                                          const Box& right_cell) {
     const Event* events = events_[split.axis] + node.base;
     const std::uint32_t count = 2 * node.count;
     const float pos = split.pos;

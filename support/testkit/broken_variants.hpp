@@ -76,10 +76,9 @@ struct BrokenStack : StackTraversal<Classifier, ThreeValueEntries, kMaxTreeDepth
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
         using Context = decltype(make_query<Q>(d.tree, ray, intersector, observer));
-        return walk_from<Start>(ray, StoppingContext<Context, Stop>{make_query<Q>(d.tree, ray, intersector, observer)},
-                                [](auto& q, const RayPrecomputed& pre, TInterval interval) {
-                                    Walk::walk(q, pre, interval);
-                                });
+        return walk_from<Start>(
+            ray, StoppingContext<Context, Stop>{make_query<Q>(d.tree, ray, intersector, observer)},
+            [](auto& q, const RayPrecomputed& pre, TInterval interval) { Walk::walk(q, pre, interval); });
     }
 };
 
@@ -303,10 +302,9 @@ struct NaiveRopes {
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
-        return walk_from<LibraryClip>(ray, make_query<Q>(d.tree, ray, intersector, observer),
-                                      [&](auto& q, const RayPrecomputed& pre, TInterval interval) {
-                                          walk(q, pre, interval, d.ropes);
-                                      });
+        return walk_from<LibraryClip>(
+            ray, make_query<Q>(d.tree, ray, intersector, observer),
+            [&](auto& q, const RayPrecomputed& pre, TInterval interval) { walk(q, pre, interval, d.ropes); });
     }
 
     template <class Context>
@@ -342,8 +340,8 @@ struct NaiveRopes {
 };
 
 // Every broken variant; each must be caught by both suites.
-using BrokenVariants = VariantList<NudgedSequential, UnwidenedSplit, UnwidenedDirection, OriginNoEmbedded,
-                                   BehindOriginNearOnly, NegativeZeroAsPositive, EarlyExit, EarlyExitInclusive,
-                                   NaiveRopes>;
+using BrokenVariants =
+    VariantList<NudgedSequential, UnwidenedSplit, UnwidenedDirection, OriginNoEmbedded, BehindOriginNearOnly,
+                NegativeZeroAsPositive, EarlyExit, EarlyExitInclusive, NaiveRopes>;
 
 }  // namespace kdtrav::testkit::teeth

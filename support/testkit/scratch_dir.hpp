@@ -31,8 +31,8 @@ protected:
 
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = "kdtrav_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-                           std::to_string(getpid());
+        std::string name =
+            "kdtrav_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(getpid());
         for (char& c : name)
             if (c == '/') c = '_';  // typed and parameterized test names
         dir = std::filesystem::temp_directory_path() / name;

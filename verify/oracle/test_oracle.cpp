@@ -94,7 +94,7 @@ TEST(Oracle, SegmentThroughATriangleVertex) {
     EXPECT_TRUE(touches(s, kUnit));
     EXPECT_EQ(first_contact(s, kUnit), q(1));
     EXPECT_FALSE(touches(seg({0, 0, -1}, {0, 0, 1}, 0, std::nextafter(1.0f, 0.0f)), kUnit));
-    EXPECT_TRUE(touches(seg({0, 0, -1}, {0, 0, 1}, 0, 1.0f), kUnit));  // ends on the vertex
+    EXPECT_TRUE(touches(seg({0, 0, -1}, {0, 0, 1}, 0, 1.0f), kUnit));     // ends on the vertex
     EXPECT_TRUE(touches(seg({0, 0, -1}, {0, 0, 1}, 1.0f, 1.0f), kUnit));  // a point segment
     // Just outside the vertex.
     EXPECT_FALSE(touches(seg({-0x1p-30f, 0, -1}, {0, 0, 1}, 0, kInf), kUnit));
@@ -126,7 +126,7 @@ TEST(Oracle, DegenerateTriangles) {
     const Triangle line{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}};  // collinear, middle vertex last
     EXPECT_TRUE(degenerate(line));
     EXPECT_FALSE(degenerate(kUnit));
-    EXPECT_FALSE(touches(seg({2, 0, 0}, {-1, 1, 0}, 0, kInf), line));  // crosses z = 0 at (1, 1, 0)
+    EXPECT_FALSE(touches(seg({2, 0, 0}, {-1, 1, 0}, 0, kInf), line));            // crosses z = 0 at (1, 1, 0)
     EXPECT_EQ(first_contact(seg({0, 2, 2}, {1, -1, -1}, 0, kInf), line), q(1));  // at (1,1,1)
     EXPECT_FALSE(touches(seg({0, 2, 2}, {1, -1, -1}, 0, 0.75f), line));
     EXPECT_FALSE(touches(seg({3, 3, 3.5f}, {1, 0, 0}, 0, kInf), line));  // beyond the hull

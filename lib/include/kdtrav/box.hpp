@@ -34,8 +34,7 @@ struct Box {
         return 2.0 * (dx * dy + dy * dz + dz * dx);
     }
     constexpr bool contains(Vec3 p) const {
-        return lo[0] <= p[0] && p[0] <= hi[0] && lo[1] <= p[1] && p[1] <= hi[1] &&
-               lo[2] <= p[2] && p[2] <= hi[2];
+        return lo[0] <= p[0] && p[0] <= hi[0] && lo[1] <= p[1] && p[1] <= hi[1] && lo[2] <= p[2] && p[2] <= hi[2];
     }
 };
 

@@ -35,8 +35,8 @@ struct BuildConfig {
     // required_bytes() is a true upper bound and a build never runs out of memory halfway.
     float reference_budget = 4.0f;
     SplitMethod method = SplitMethod::sweep;
-    std::uint32_t bins = 32;          // binned method: at most this many bins per axis, 2..256;
-                                      // a node of n triangles uses at most 2n + bins/4
+    std::uint32_t bins = 32;  // binned method: at most this many bins per axis, 2..256;
+                              // a node of n triangles uses at most 2n + bins/4
     ProgressCallback progress = nullptr;
     void* progress_context = nullptr;
 };
@@ -50,12 +50,12 @@ enum class InvalidTriangle : std::uint8_t {
 
 struct BuildResult {
     Status status = Status::ok;
-    std::size_t bytes_needed = 0;     // with arena_too_small: what the arena must hold
-    std::size_t bytes_used = 0;       // with ok: nodes and references, contiguous at the arena's start
-    std::uint32_t bad_triangle = 0;   // with invalid_triangle: its index
+    std::size_t bytes_needed = 0;    // with arena_too_small: what the arena must hold
+    std::size_t bytes_used = 0;      // with ok: nodes and references, contiguous at the arena's start
+    std::uint32_t bad_triangle = 0;  // with invalid_triangle: its index
     InvalidTriangle reason = InvalidTriangle::none;
-    bool budget_exhausted = false;    // a split was refused because of the reference/node budget
-    TreeView tree;                    // empty unless status == ok
+    bool budget_exhausted = false;  // a split was refused because of the reference/node budget
+    TreeView tree;                  // empty unless status == ok
 };
 
 // Resolved limits of a build of n triangles under config.

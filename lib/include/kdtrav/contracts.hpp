@@ -37,14 +37,14 @@ concept LeafIntersector = requires(const I& intersector, const Ray& ray) {
 // observer that ignores them all (NullObserver) compiles to nothing.
 template <class O>
 concept TraversalObserver = requires(O& o, std::uint32_t i, const Node& node, float t) {
-    o.inner_node(i);             // an inner node is classified
-    o.leaf(i, node, t, t);       // a leaf is visited with its ray interval [t0, t1]
-    o.primitive_test(i);         // a primitive is handed to the intersector
-    o.stack_depth(i);            // the number of pending entries after a push
-    o.restart();                 // a restart walk begins (restart family, hand-overs)
-    o.backtrack();               // a climb over a parent link (backtrack, sparse-boxes)
-    o.rope_follow();             // a neighbor link is followed (ropes, rope-trees)
-    o.spill();                   // an entry moves to the large stack (stack-spilling)
+    o.inner_node(i);        // an inner node is classified
+    o.leaf(i, node, t, t);  // a leaf is visited with its ray interval [t0, t1]
+    o.primitive_test(i);    // a primitive is handed to the intersector
+    o.stack_depth(i);       // the number of pending entries after a push
+    o.restart();            // a restart walk begins (restart family, hand-overs)
+    o.backtrack();          // a climb over a parent link (backtrack, sparse-boxes)
+    o.rope_follow();        // a neighbor link is followed (ropes, rope-trees)
+    o.spill();              // an entry moves to the large stack (stack-spilling)
 };
 
 // A traversal variant: a named type in the registry (registry.hpp).

@@ -47,7 +47,7 @@ private:
     Mesh mesh_;
 };
 
-TriangleIntersector(std::span<const Triangle>) -> TriangleIntersector<std::span<const Triangle>>;
-TriangleIntersector(IndexedMesh) -> TriangleIntersector<IndexedMesh>;
+TriangleIntersector(std::span<const Triangle>)->TriangleIntersector<std::span<const Triangle>>;
+TriangleIntersector(IndexedMesh)->TriangleIntersector<IndexedMesh>;
 
 }  // namespace kdtrav

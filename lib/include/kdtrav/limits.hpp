@@ -19,8 +19,7 @@ inline constexpr float kMinTrustedDirection = 0x1p-100f;
 inline constexpr float kMaxTrustedDirection = 0x1p100f;
 
 constexpr bool is_finite(float x) {
-    return x == x && x != std::numeric_limits<float>::infinity() &&
-           x != -std::numeric_limits<float>::infinity();
+    return x == x && x != std::numeric_limits<float>::infinity() && x != -std::numeric_limits<float>::infinity();
 }
 
 constexpr float abs(float x) { return x < 0.0f ? -x : x; }

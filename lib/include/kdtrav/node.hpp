@@ -16,7 +16,7 @@
 namespace kdtrav {
 
 inline constexpr std::uint32_t kLeafAxisCode = 3;
-inline constexpr std::uint32_t kMaxNodes = 1u << 30;              // right_child has 30 bits
+inline constexpr std::uint32_t kMaxNodes = 1u << 30;                 // right_child has 30 bits
 inline constexpr std::uint32_t kMaxLeafReferences = (1u << 30) - 1;  // count has 30 bits
 
 class Node {

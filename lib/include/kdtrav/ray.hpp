@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Rays and their per-ray precomputation.
 #pragma once
-#include "kdtrav/detail/inline.hpp"
 #include <limits>
+#include "kdtrav/detail/inline.hpp"
 
 #include <bit>
 #include <cstdint>

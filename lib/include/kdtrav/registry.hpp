@@ -10,20 +10,20 @@
 
 #include "kdtrav/contracts.hpp"
 
-#include "kdtrav/variants/brute_force.hpp"
-#include "kdtrav/variants/recursive_direction.hpp"
-#include "kdtrav/variants/pushdown.hpp"
-#include "kdtrav/variants/sequential.hpp"
-#include "kdtrav/variants/short_stack.hpp"
-#include "kdtrav/variants/stack_spilling.hpp"
+#include "kdtrav/variants/backtrack.hpp"
 #include "kdtrav/variants/branchless.hpp"
+#include "kdtrav/variants/brute_force.hpp"
+#include "kdtrav/variants/pushdown.hpp"
+#include "kdtrav/variants/recursive_direction.hpp"
 #include "kdtrav/variants/recursive_direction_2v.hpp"
 #include "kdtrav/variants/recursive_havran.hpp"
 #include "kdtrav/variants/recursive_origin.hpp"
-#include "kdtrav/variants/backtrack.hpp"
 #include "kdtrav/variants/rope_trees.hpp"
 #include "kdtrav/variants/ropes.hpp"
+#include "kdtrav/variants/sequential.hpp"
+#include "kdtrav/variants/short_stack.hpp"
 #include "kdtrav/variants/sparse_boxes.hpp"
+#include "kdtrav/variants/stack_spilling.hpp"
 
 namespace kdtrav {
 
@@ -36,8 +36,9 @@ using Variants = VariantList<RecursiveDirection, BruteForce, Sequential, Pushdow
                              ShortStackPushdown, StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless,
                              Branchless2v, RecursiveDirection2v, Ropes, RopeTrees, Backtrack, SparseBoxes>;
 
-static_assert([]<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),
-              "every registered variant satisfies the Variant contract");
+static_assert(
+    []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),
+    "every registered variant satisfies the Variant contract");
 
 // Calls f.template operator()<V>() for every registered variant, in registry order.
 template <class F>

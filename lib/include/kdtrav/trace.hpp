@@ -30,8 +30,8 @@ using DefaultVariant = RecursiveDirection;
 
 // Anything trace() accepts as the scene: a mesh, or a leaf intersector.
 template <class S>
-concept Scene = LeafIntersector<S> || std::convertible_to<const S&, std::span<const Triangle>> ||
-                std::same_as<S, IndexedMesh>;
+concept Scene =
+    LeafIntersector<S> || std::convertible_to<const S&, std::span<const Triangle>> || std::same_as<S, IndexedMesh>;
 
 namespace detail {
 // The watertight triangle test over a mesh argument.

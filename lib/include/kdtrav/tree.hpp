@@ -20,9 +20,9 @@ inline constexpr std::uint32_t kMaxTreeDepth = 64;
 struct TreeView {
     std::span<const Node> nodes;
     std::span<const std::uint32_t> references;
-    Box bounds;                        // root cell (closed)
-    std::uint32_t depth = 0;           // as measured by validate_tree()
-    std::uint32_t primitive_count = 0; // every reference is < primitive_count
+    Box bounds;                         // root cell (closed)
+    std::uint32_t depth = 0;            // as measured by validate_tree()
+    std::uint32_t primitive_count = 0;  // every reference is < primitive_count
 
     constexpr bool empty() const { return nodes.empty(); }
 };

@@ -6,9 +6,9 @@
 // one of the triangles sharing it: the edge functions are evaluated in a ray-aligned
 // sheared frame where they depend only on the edge's two vertices, with exact signs.
 #pragma once
-#include "kdtrav/detail/inline.hpp"
 #include <cstdint>
 #include <limits>
+#include "kdtrav/detail/inline.hpp"
 
 #include "kdtrav/hit.hpp"
 #include "kdtrav/ray.hpp"

@@ -20,20 +20,18 @@
 namespace kdtrav::detail {
 
 struct AugmentedRecord {
-    Box cell;                // the node's closed cell
-    std::uint32_t parent;    // node index of the nearest augmented proper ancestor, or kNoLink
+    Box cell;              // the node's closed cell
+    std::uint32_t parent;  // node index of the nearest augmented proper ancestor, or kNoLink
 };
 static_assert(sizeof(AugmentedRecord) == 28);
 
 struct AugmentedNodes {
     std::uint32_t k = 1;
-    NodeRank rank;                          // empty when k == 1
+    NodeRank rank;  // empty when k == 1
     std::span<const AugmentedRecord> records;
 
     constexpr bool augmented(std::uint32_t node) const { return k == 1 || rank.has(node); }
-    constexpr const AugmentedRecord& of(std::uint32_t node) const {
-        return records[k == 1 ? node : rank.rank(node)];
-    }
+    constexpr const AugmentedRecord& of(std::uint32_t node) const { return records[k == 1 ? node : rank.rank(node)]; }
 };
 
 // Exact bytes of caller memory for augmentation every k levels (k >= 1) when `aux`

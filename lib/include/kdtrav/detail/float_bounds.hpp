@@ -6,10 +6,10 @@
 // interval [t_lo, t_hi] that provably contains the exact value, by stepping the float
 // a fixed number of units in the last place (ulps) down and up.
 #pragma once
-#include "kdtrav/detail/inline.hpp"
 #include <bit>
 #include <cstdint>
 #include <limits>
+#include "kdtrav/detail/inline.hpp"
 
 #include "kdtrav/limits.hpp"
 
@@ -31,8 +31,7 @@ inline constexpr std::uint32_t kSplitDistanceUlps = 8;
 // that stepping by k ulps is integer addition.
 KDTRAV_INLINE constexpr std::int64_t ordered_bits(float x) {
     const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
-    return (b & 0x80000000u) ? -static_cast<std::int64_t>(b & 0x7FFFFFFFu)
-                             : static_cast<std::int64_t>(b);
+    return (b & 0x80000000u) ? -static_cast<std::int64_t>(b & 0x7FFFFFFFu) : static_cast<std::int64_t>(b);
 }
 
 KDTRAV_INLINE constexpr float from_ordered_bits(std::int64_t i) {

@@ -51,9 +51,9 @@
 #include <cstdint>
 #include <limits>
 
+#include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/detail/ray_order_engine.hpp"
 #include "kdtrav/detail/ray_param.hpp"
-#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav::detail {
 
@@ -122,8 +122,8 @@ constexpr std::uint32_t descend_to_germ(const TreeView& tree, const WalkRay& ray
 }
 
 struct CellExit {
-    RayParam t;        // the exit parameter
-    int axis = -1;     // the exit face's axis; -1: undecided (or no axis with dir != 0)
+    RayParam t;     // the exit parameter
+    int axis = -1;  // the exit face's axis; -1: undecided (or no axis with dir != 0)
 };
 
 constexpr CellExit exit_cell(const WalkRay& ray, const Box& cell) {
@@ -200,8 +200,8 @@ inline void finish_in_ray_order(Context& q, const WalkRay& walk_ray, float from)
     TInterval interval = root_interval(q.tree, walk_ray.pre(), q.ray);
     if (from > interval.lo) interval.lo = from;  // from is never NaN (RayParam bounds)
     if (!(interval.lo <= interval.hi)) return;
-    RayOrderWalk<CircularStack<NodeInterval, 1>, NextSubtree::relocate, RestartFrom::pushdown>::walk(
-        q, walk_ray.pre(), interval);
+    RayOrderWalk<CircularStack<NodeInterval, 1>, NextSubtree::relocate, RestartFrom::pushdown>::walk(q, walk_ray.pre(),
+                                                                                                     interval);
 }
 
 // A leaf reached by the walk, with its closed cell.

@@ -33,7 +33,8 @@ class NumberedName {
         if (K != kBareK) {
             s.text[kBaseLength] = '-';
             std::uint32_t k = K;
-            for (std::size_t i = kLength; i > kBaseLength + 1; --i, k /= 10) s.text[i - 1] = static_cast<char>('0' + k % 10);
+            for (std::size_t i = kLength; i > kBaseLength + 1; --i, k /= 10)
+                s.text[i - 1] = static_cast<char>('0' + k % 10);
         }
         return s;
     }

@@ -43,8 +43,8 @@
 #include <cstdint>
 #include <span>
 
-#include "kdtrav/detail/stacks.hpp"
 #include "kdtrav/detail/query_context.hpp"
+#include "kdtrav/detail/stacks.hpp"
 
 namespace kdtrav::detail {
 
@@ -77,8 +77,7 @@ constexpr std::uint64_t restart_family_max_steps(const TreeView& tree) {
 template <PendingStack Pending, NextSubtree kNext, RestartFrom kFrom, class Observer>
 class RayOrderEngine {
 public:
-    constexpr RayOrderEngine(const TreeView& tree, const RayPrecomputed& pre, NodeInterval root,
-                                Observer& observer)
+    constexpr RayOrderEngine(const TreeView& tree, const RayPrecomputed& pre, NodeInterval root, Observer& observer)
         : tree_(tree), pre_(pre), observer_(observer), root_(root), pushdown_(root), finished_(root.node) {}
 
     // Descends from the subtree root c to the first leaf of c's interval in ray order,

@@ -38,7 +38,7 @@ inline constexpr std::uint32_t kFaceTreeLink = 0x80000000u;
 
 struct RopeTreeData {
     NodeRank leaf_rank;
-    std::span<const LeafLinks> leaves;       // links as above
+    std::span<const LeafLinks> leaves;  // links as above
     std::span<const FaceTreeNode> face_nodes;
 
     constexpr const LeafLinks& of(std::uint32_t leaf) const { return leaves[leaf_rank.rank(leaf)]; }

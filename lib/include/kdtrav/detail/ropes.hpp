@@ -24,13 +24,13 @@
 namespace kdtrav::detail {
 
 struct LeafLinks {
-    Box cell;                  // the leaf's closed cell
-    std::uint32_t link[6];     // link[face_slot(axis, hi_face)]
+    Box cell;               // the leaf's closed cell
+    std::uint32_t link[6];  // link[face_slot(axis, hi_face)]
 };
 static_assert(sizeof(LeafLinks) == 48);
 
 struct RopeData {
-    NodeRank leaf_rank;                // leaf node index -> index into leaves
+    NodeRank leaf_rank;  // leaf node index -> index into leaves
     std::span<const LeafLinks> leaves;
 
     constexpr const LeafLinks& of(std::uint32_t leaf) const { return leaves[leaf_rank.rank(leaf)]; }

@@ -18,8 +18,8 @@
 //   comparison with NaN is false, so both children are visited with the whole interval;
 // - an untrusted axis (RayPrecomputed) has inv_dir NaN: both children, whole interval.
 #pragma once
-#include "kdtrav/detail/inline.hpp"
 #include <cstdint>
+#include "kdtrav/detail/inline.hpp"
 
 #include "kdtrav/box.hpp"
 #include "kdtrav/detail/float_bounds.hpp"
@@ -35,8 +35,8 @@ struct SplitCrossing {
     float far_t0;   // the far child's interval is [far_t0, t1]
 };
 
-KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, const Node& node, std::uint32_t index, float t0,
-                                    float t1) {
+KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, const Node& node, std::uint32_t index,
+                                                  float t0, float t1) {
     const int axis = node.axis();
     const TInterval t = widen_split_distance(ray.distance_to_plane(axis, node.split()));
     const std::uint32_t left = index + 1, right = node.right_child();

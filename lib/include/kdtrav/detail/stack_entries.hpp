@@ -24,9 +24,9 @@
 #include <cstdint>
 
 #include "kdtrav/detail/float_bounds.hpp"
-#include "kdtrav/node.hpp"
 #include "kdtrav/detail/split_crossing.hpp"
 #include "kdtrav/detail/stacks.hpp"
+#include "kdtrav/node.hpp"
 
 namespace kdtrav::detail {
 
@@ -37,9 +37,9 @@ concept StackEntries = requires(E& entries, const E& read, const SplitCrossing& 
     E(t);                                                            // from the root entry distance
     { read.far_entry(c, t, t) } -> std::same_as<typename E::Entry>;  // the far child of a crossing
     { read.near_entry(c, t) } -> std::same_as<typename E::Entry>;
-    entries.leaf_exit(t);                                            // after each leaf, its exit distance
-    { read.entry_distance(entry) } -> std::same_as<float>;           // t0 when popped
-    { E::exit_distance(entry) } -> std::same_as<float>;              // t1
+    entries.leaf_exit(t);                                   // after each leaf, its exit distance
+    { read.entry_distance(entry) } -> std::same_as<float>;  // t0 when popped
+    { E::exit_distance(entry) } -> std::same_as<float>;     // t1
     { E::node(entry) } -> std::same_as<std::uint32_t>;
 };
 
@@ -51,7 +51,9 @@ public:
 
     explicit constexpr ThreeValueEntries(float /*root_t0*/) {}
 
-    constexpr Entry far_entry(const SplitCrossing& c, float /*t0*/, float t1) const { return {c.far_child, c.far_t0, t1}; }
+    constexpr Entry far_entry(const SplitCrossing& c, float /*t0*/, float t1) const {
+        return {c.far_child, c.far_t0, t1};
+    }
     constexpr Entry near_entry(const SplitCrossing& c, float t0) const { return {c.near_child, t0, c.near_t1}; }
     constexpr void leaf_exit(float /*t1*/) {}
     constexpr float entry_distance(const Entry& e) const { return e.t0; }

@@ -84,7 +84,8 @@ struct BoxBacktrackT {
     }
     static std::uint64_t max_steps(const Data& d) {
         const std::uint64_t leaves = (d.tree.nodes.size() + 1) / 2;  // a full binary tree
-        return 2 * (d.tree.nodes.size() - leaves) + leaves + (K - 1) * (leaves + 1) + detail::hand_over_max_steps(d.tree);
+        return 2 * (d.tree.nodes.size() - leaves) + leaves + (K - 1) * (leaves + 1) +
+               detail::hand_over_max_steps(d.tree);
     }
 
     template <Query Q, class Intersector, class Observer>

@@ -27,9 +27,9 @@
 #include <cstddef>
 #include <span>
 
+#include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/detail/stack_entries.hpp"
 #include "kdtrav/detail/stack_preparation.hpp"
-#include "kdtrav/detail/query_context.hpp"
 
 namespace kdtrav {
 

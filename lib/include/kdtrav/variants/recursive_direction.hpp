@@ -12,7 +12,8 @@
 namespace kdtrav {
 
 template <std::uint32_t StackCapacity = kMaxTreeDepth>
-struct RecursiveDirectionT : detail::StackTraversal<detail::DirectionClassifier, detail::ThreeValueEntries, StackCapacity> {
+struct RecursiveDirectionT
+    : detail::StackTraversal<detail::DirectionClassifier, detail::ThreeValueEntries, StackCapacity> {
     static constexpr const char* name = "recursive-direction";
 };
 

@@ -13,7 +13,8 @@
 namespace kdtrav {
 
 template <std::uint32_t StackCapacity = kMaxTreeDepth>
-struct RecursiveDirection2vT : detail::StackTraversal<detail::DirectionClassifier, detail::TwoValueEntries, StackCapacity> {
+struct RecursiveDirection2vT
+    : detail::StackTraversal<detail::DirectionClassifier, detail::TwoValueEntries, StackCapacity> {
     static constexpr const char* name = "recursive-direction-2v";
 };
 

@@ -54,8 +54,8 @@
 #include <span>
 
 #include "kdtrav/detail/point_bounds.hpp"
-#include "kdtrav/detail/stack_preparation.hpp"
 #include "kdtrav/detail/query_context.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
 
 namespace kdtrav {
 
@@ -66,10 +66,10 @@ struct RecursiveHavranT : detail::StackPreparation<StackCapacity> {
 
     // A point of the ray at a split plane (or the query's entry or exit point).
     struct Record {
-        std::uint32_t node;  // the far child entered from this point (unused in record 0)
-        float t_lo;          // entry distance of the far child
-        float t_hi;          // exit distance of the near child
-        detail::PointBox box;        // contains the exact o + t d for every t in [t_lo, t_hi]
+        std::uint32_t node;    // the far child entered from this point (unused in record 0)
+        float t_lo;            // entry distance of the far child
+        float t_hi;            // exit distance of the near child
+        detail::PointBox box;  // contains the exact o + t d for every t in [t_lo, t_hi]
     };
     static_assert(sizeof(Record) == 36, "node, two distances, two corners");
     static constexpr std::size_t stack_bytes = sizeof(Record) * (StackCapacity + 2);

@@ -30,8 +30,7 @@ struct RopeTreeWalk {
     template <class Observer>
     std::uint32_t first(const WalkRay& ray, const RayParam& start, LeafPosition& at, Observer& observer) {
         Box unused;
-        const std::uint32_t leaf =
-            descend_to_germ<false>(tree, ray, 0, start, unused, observer, [](std::uint32_t) {});
+        const std::uint32_t leaf = descend_to_germ<false>(tree, ray, 0, start, unused, observer, [](std::uint32_t) {});
         if (leaf != kUndecided) at = {leaf, links.of(leaf).cell};
         return leaf;
     }
@@ -40,8 +39,7 @@ struct RopeTreeWalk {
         const std::uint32_t link = links.of(at.index).link[face_slot(exit.axis, !ray.negative(exit.axis))];
         if (link == kNoLink) return kNoLink;  // the face lies on the scene box
         observer.rope_follow();
-        const std::uint32_t leaf =
-            (link & kFaceTreeLink) ? search(ray, link & ~kFaceTreeLink, exit.t, observer) : link;
+        const std::uint32_t leaf = (link & kFaceTreeLink) ? search(ray, link & ~kFaceTreeLink, exit.t, observer) : link;
         if (leaf != kUndecided) at = {leaf, links.of(leaf).cell};
         return leaf;
     }

@@ -53,8 +53,7 @@ struct RopeWalk {
     std::uint32_t enter(const WalkRay& ray, std::uint32_t node, const RayParam& tau, LeafPosition& at,
                         Observer& observer) {
         Box unused;
-        const std::uint32_t leaf =
-            descend_to_germ<false>(tree, ray, node, tau, unused, observer, [](std::uint32_t) {});
+        const std::uint32_t leaf = descend_to_germ<false>(tree, ray, node, tau, unused, observer, [](std::uint32_t) {});
         if (leaf != kUndecided) at = {leaf, ropes.of(leaf).cell};
         return leaf;
     }

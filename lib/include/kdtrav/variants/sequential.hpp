@@ -20,8 +20,8 @@
 
 namespace kdtrav {
 
-struct Sequential : detail::RayOrderVariant<detail::CircularStack<detail::NodeInterval, 1>, detail::NextSubtree::relocate,
-                                          detail::RestartFrom::root> {
+struct Sequential : detail::RayOrderVariant<detail::CircularStack<detail::NodeInterval, 1>,
+                                            detail::NextSubtree::relocate, detail::RestartFrom::root> {
     static constexpr const char* name = "sequential";
 };
 
