@@ -70,7 +70,9 @@ void Reset_Handler(void) {
     fw_semihost_exit(main(1, argv));
 }
 
-/* ARMv7-M system exceptions 1..15, then a few external interrupts (none is enabled). */
+/* ARMv7-M system exceptions 1..15, then a few external interrupts (none is enabled).
+   Laid out by hand, a row per group of the architecture's table. */
+/* clang-format off */
 __attribute__((section(".isr_vector"), used)) void (*const fw_vector_table[16 + 16])(void) = {
     (void (*)(void))(&_estack),
     Reset_Handler,
@@ -79,29 +81,14 @@ __attribute__((section(".isr_vector"), used)) void (*const fw_vector_table[16 + 
     Fault_Handler, /* MemManage */
     Fault_Handler, /* BusFault */
     Fault_Handler, /* UsageFault */
-    0,
-    0,
-    0,
-    0,
+    0, 0, 0, 0,
     Fault_Handler, /* SVCall */
     Fault_Handler, /* DebugMonitor */
     0,
     Fault_Handler, /* PendSV */
     Fault_Handler, /* SysTick */
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
-    Fault_Handler,
+    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
+    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
+    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
 };
+/* clang-format on */
