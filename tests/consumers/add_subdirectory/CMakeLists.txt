@@ -11,12 +11,4 @@ set(KDTRAV_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../.. CACHE PATH "The kdtra
 
 add_subdirectory(${KDTRAV_SOURCE_DIR} kdtrav)
 
-get_target_property(kdtrav_options kdtrav::kdtrav INTERFACE_COMPILE_OPTIONS)
-foreach(flag -ffp-contract=off -fno-math-errno)
-  if(NOT flag IN_LIST kdtrav_options)
-    message(FATAL_ERROR "kdtrav::kdtrav does not carry ${flag} (INTERFACE_COMPILE_OPTIONS: ${kdtrav_options})")
-  endif()
-endforeach()
-
-add_executable(consumer ${KDTRAV_CONSUMER_SOURCE})
-target_link_libraries(consumer PRIVATE kdtrav::kdtrav)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../consumer.cmake)

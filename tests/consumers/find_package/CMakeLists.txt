@@ -11,13 +11,4 @@ set(KDTRAV_CONSUMER_REQUIRE 0.2 CACHE STRING "Version passed to find_package(kdt
 find_package(kdtrav ${KDTRAV_CONSUMER_REQUIRE} CONFIG REQUIRED)
 message(STATUS "kdtrav ${kdtrav_VERSION} from ${kdtrav_DIR}")
 
-# The rounding flags must come with the target (the header code is compiled here).
-get_target_property(kdtrav_options kdtrav::kdtrav INTERFACE_COMPILE_OPTIONS)
-foreach(flag -ffp-contract=off -fno-math-errno)
-  if(NOT flag IN_LIST kdtrav_options)
-    message(FATAL_ERROR "kdtrav::kdtrav does not carry ${flag} (INTERFACE_COMPILE_OPTIONS: ${kdtrav_options})")
-  endif()
-endforeach()
-
-add_executable(consumer ${KDTRAV_CONSUMER_SOURCE})
-target_link_libraries(consumer PRIVATE kdtrav::kdtrav)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../consumer.cmake)
