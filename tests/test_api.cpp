@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstring>
 #include <map>
+#include <type_traits>
 #include <vector>
 
 #include "kdtrav/kdtrav.hpp"
@@ -164,6 +165,12 @@ TEST(Api, UserIntersectorGetsTheTracedRay) {
     EXPECT_FALSE(trace(t.tree(), Witness{&seen}, ray).found());
     EXPECT_EQ(std::memcmp(&seen, &ray, sizeof(Ray)), 0);
 }
+
+// An owning container is read through the soup's view, never copied into the
+// intersector (or into every per-ray test).
+static_assert(!TriangleMesh<std::vector<Triangle>>);
+static_assert(std::is_same_v<decltype(TriangleIntersector(std::vector<Triangle>{})),
+                             TriangleIntersector<std::span<const Triangle>>>);
 
 TEST(Api, GeneratedVariantNames) {
     EXPECT_STREQ(ShortStackRestart::name, "short-stack-restart");

@@ -34,11 +34,10 @@ constexpr Triangle triangle_at(const IndexedMesh& mesh, std::size_t i) {
     return {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
 }
 
-// What the builder and TriangleIntersector accept: a soup or an indexed mesh.
+// What TriangleIntersector reads: one of the two views, never a container. (An owning
+// type such as std::vector<Triangle> converts to the soup's span; taken as a mesh type of
+// its own it would be copied into every intersector and every per-ray test.)
 template <class M>
-concept TriangleMesh = requires(const M& mesh, std::size_t i) {
-    { triangle_count(mesh) } -> std::same_as<std::size_t>;
-    { triangle_at(mesh, i) } -> std::same_as<Triangle>;
-};
+concept TriangleMesh = std::same_as<M, std::span<const Triangle>> || std::same_as<M, IndexedMesh>;
 
 }  // namespace kdtrav

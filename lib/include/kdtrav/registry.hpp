@@ -27,7 +27,7 @@
 
 namespace kdtrav {
 
-template <Variant... Vs>
+template <class... Vs>
 struct VariantList {
     static constexpr std::size_t size = sizeof...(Vs);
 };

@@ -19,20 +19,13 @@ enum class Status : std::uint8_t {
 // A short, stable, human-readable name for a status (no allocation, no I/O).
 constexpr const char* status_name(Status s) {
     switch (s) {
-        case Status::ok:
-            return "ok";
-        case Status::arena_too_small:
-            return "arena too small";
-        case Status::invalid_triangle:
-            return "invalid triangle";
-        case Status::too_many_triangles:
-            return "too many triangles";
-        case Status::invalid_tree:
-            return "invalid tree";
-        case Status::stack_too_small:
-            return "stack too small";
-        case Status::invalid_ray:
-            return "invalid ray";
+        case Status::ok: return "ok";
+        case Status::arena_too_small: return "arena too small";
+        case Status::invalid_triangle: return "invalid triangle";
+        case Status::too_many_triangles: return "too many triangles";
+        case Status::invalid_tree: return "invalid tree";
+        case Status::stack_too_small: return "stack too small";
+        case Status::invalid_ray: return "invalid ray";
     }
     return "unknown status";
 }

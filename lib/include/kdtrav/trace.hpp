@@ -33,14 +33,6 @@ template <class S>
 concept Scene =
     LeafIntersector<S> || std::convertible_to<const S&, std::span<const Triangle>> || std::same_as<S, IndexedMesh>;
 
-namespace detail {
-// The watertight triangle test over a mesh argument.
-constexpr auto triangle_intersector(const IndexedMesh& mesh) { return TriangleIntersector<IndexedMesh>(mesh); }
-constexpr auto triangle_intersector(std::span<const Triangle> soup) {
-    return TriangleIntersector<std::span<const Triangle>>(soup);
-}
-}  // namespace detail
-
 // A variant's prepared data, or why it could not be prepared.
 template <Variant V>
 struct Prepared {
@@ -74,7 +66,7 @@ Hit trace(const typename V::Data& data, const S& scene, const Ray& ray, O&& obse
     if constexpr (LeafIntersector<S>)
         return V::template trace<Q>(data, ray, scene, observer);
     else
-        return V::template trace<Q>(data, ray, detail::triangle_intersector(scene), observer);
+        return V::template trace<Q>(data, ray, TriangleIntersector(scene), observer);
 }
 
 // The one-call form over a tree built by build() (or accepted by validate_tree), with

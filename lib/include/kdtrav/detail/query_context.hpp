@@ -46,9 +46,12 @@ struct QueryContext {
         observer.leaf(index, leaf, t0, t1);
         const std::uint32_t* refs = tree.references.data() + leaf.first_reference();
         const std::uint32_t count = leaf.reference_count();
+        // Read once: the test writes `best`, and through the reference the compiler could
+        // not assume that leaves ray.tmin unchanged, so it would reload it per primitive.
+        const float tmin = ray.tmin;
         for (std::uint32_t i = 0; i < count; ++i) {
             observer.primitive_test(refs[i]);
-            test(refs[i], ray.tmin, best);
+            test(refs[i], tmin, best);
             if constexpr (Q == Query::any_hit)
                 if (best.found()) return;
         }

@@ -71,7 +71,7 @@ private:
 };
 
 // The ring both bounded stacks keep their newest N entries in. When full, top_ indexes
-// the bottom (oldest) entry, which the next push overwrites; evict() says what was there.
+// the bottom (oldest) entry, which the next push overwrites; bottom() reads it first.
 template <class Entry, std::uint32_t N>
 class Ring {
     static_assert(N >= 1, "a short stack holds at least one entry");

@@ -81,7 +81,6 @@ struct RecursiveHavranT : detail::StackPreparation<StackCapacity> {
 
     template <class Context>
     KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, detail::TInterval interval) {
-        using detail::ray_point_box;
         const TreeView& tree = q.tree;
         const Ray& ray = q.ray;
         // At most tree.depth crossings are pending (one per ancestor), above record 0. A
@@ -90,8 +89,8 @@ struct RecursiveHavranT : detail::StackPreparation<StackCapacity> {
         // record, so it needs no branch for "nothing pending".
         Record records[StackCapacity + 1];
         std::uint32_t top = 0;
-        records[0] = {0, interval.hi, interval.hi, ray_point_box(ray.org, ray.dir, interval.hi)};
-        Record entry{0, interval.lo, interval.lo, ray_point_box(ray.org, ray.dir, interval.lo)};
+        records[0] = {0, interval.hi, interval.hi, detail::ray_point_box(ray.org, ray.dir, interval.hi)};
+        Record entry{0, interval.lo, interval.lo, detail::ray_point_box(ray.org, ray.dir, interval.lo)};
         std::uint32_t index = 0;
         while (true) {
             Node node = tree.nodes[index];
