@@ -36,16 +36,11 @@ int paeth_predictor(int left, int above, int upper_left) {
 
 int predictor(Filter filter, int left, int above, int upper_left) {
     switch (filter) {
-        case Filter::none:
-            return 0;
-        case Filter::sub:
-            return left;
-        case Filter::up:
-            return above;
-        case Filter::average:
-            return (left + above) / 2;
-        case Filter::paeth:
-            return paeth_predictor(left, above, upper_left);
+        case Filter::none: return 0;
+        case Filter::sub: return left;
+        case Filter::up: return above;
+        case Filter::average: return (left + above) / 2;
+        case Filter::paeth: return paeth_predictor(left, above, upper_left);
     }
     return 0;
 }

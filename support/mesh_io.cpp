@@ -499,22 +499,14 @@ private:
 
     static double decode(Scalar type, std::uint64_t bits) {
         switch (type) {  // C++20 makes the unsigned-to-signed conversions modular
-            case Scalar::i8:
-                return static_cast<std::int8_t>(bits);
-            case Scalar::u8:
-                return static_cast<std::uint8_t>(bits);
-            case Scalar::i16:
-                return static_cast<std::int16_t>(bits);
-            case Scalar::u16:
-                return static_cast<std::uint16_t>(bits);
-            case Scalar::i32:
-                return static_cast<std::int32_t>(bits);
-            case Scalar::u32:
-                return static_cast<std::uint32_t>(bits);
-            case Scalar::f32:
-                return std::bit_cast<float>(static_cast<std::uint32_t>(bits));
-            case Scalar::f64:
-                return std::bit_cast<double>(bits);
+            case Scalar::i8: return static_cast<std::int8_t>(bits);
+            case Scalar::u8: return static_cast<std::uint8_t>(bits);
+            case Scalar::i16: return static_cast<std::int16_t>(bits);
+            case Scalar::u16: return static_cast<std::uint16_t>(bits);
+            case Scalar::i32: return static_cast<std::int32_t>(bits);
+            case Scalar::u32: return static_cast<std::uint32_t>(bits);
+            case Scalar::f32: return std::bit_cast<float>(static_cast<std::uint32_t>(bits));
+            case Scalar::f64: return std::bit_cast<double>(bits);
         }
         return 0.0;
     }

@@ -21,8 +21,7 @@ bool build_scene(std::vector<Triangle> triangles, const BuildConfig& config_in, 
     out.result = build(out.triangles, out.arena, config);
     out.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     switch (out.result.status) {
-        case Status::ok:
-            return true;
+        case Status::ok: return true;
         case Status::invalid_triangle:
             error = "triangle " + std::to_string(out.result.bad_triangle) + ": " +
                     (out.result.reason == InvalidTriangle::non_finite_vertex
@@ -32,9 +31,7 @@ bool build_scene(std::vector<Triangle> triangles, const BuildConfig& config_in, 
         case Status::arena_too_small:
             error = "build arena too small: " + std::to_string(out.result.bytes_needed) + " bytes needed";
             return false;
-        default:
-            error = status_name(out.result.status);
-            return false;
+        default: error = status_name(out.result.status); return false;
     }
 }
 

@@ -161,18 +161,10 @@ TEST(Builder, MoreRandomScenesGiveValidCompleteTrees) {
     for (std::uint32_t seed = 100; seed < 130; ++seed) {
         std::vector<Triangle> tris;
         switch (seed % 4) {
-            case 0:
-                tris = testkit::random_soup(seed, 20 + seed % 7 * 30);
-                break;
-            case 1:
-                tris = testkit::dyadic_grid_scene(seed, 40 + seed % 5 * 20, 2, 4);
-                break;
-            case 2:
-                tris = testkit::box_scene(seed, 3 + seed % 6);
-                break;
-            default:
-                tris = testkit::degenerate_scene(seed, 30 + seed % 3 * 25);
-                break;
+            case 0: tris = testkit::random_soup(seed, 20 + seed % 7 * 30); break;
+            case 1: tris = testkit::dyadic_grid_scene(seed, 40 + seed % 5 * 20, 2, 4); break;
+            case 2: tris = testkit::box_scene(seed, 3 + seed % 6); break;
+            default: tris = testkit::degenerate_scene(seed, 30 + seed % 3 * 25); break;
         }
         BuildConfig config;
         config.traversal_cost = (seed % 3 == 0) ? 2.0f : 15.0f;

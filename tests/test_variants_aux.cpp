@@ -289,17 +289,10 @@ std::vector<Ray> grid_rays(std::uint32_t seed, std::size_t count, float lo = -1.
         for (int a = 0; a < 3; ++a) r.org[a] = rng.grid(static_cast<int>(lo), static_cast<int>(hi), 2);
         r.dir = dirs[rng.below(static_cast<std::uint32_t>(dirs.size()))];
         switch (rng.below(5)) {
-            case 0:
-                r.tmax = rng.grid(0, 4, 4);
-                break;  // ends on a grid parameter
-            case 1:
-                r.tmin = rng.grid(0, 2, 4);
-                break;  // starts later
-            case 2:
-                r.tmin = r.tmax = rng.grid(0, 3, 2);
-                break;  // a single point
-            default:
-                break;  // [0, +inf)
+            case 0: r.tmax = rng.grid(0, 4, 4); break;           // ends on a grid parameter
+            case 1: r.tmin = rng.grid(0, 2, 4); break;           // starts later
+            case 2: r.tmin = r.tmax = rng.grid(0, 3, 2); break;  // a single point
+            default: break;                                      // [0, +inf)
         }
         out.push_back(r);
     }

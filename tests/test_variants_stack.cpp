@@ -239,18 +239,10 @@ std::vector<Ray> endpoint_on_plane_rays(std::uint32_t seed, const TreeView& tree
         }
         if (!exact) continue;
         switch (rng.between(0, 3)) {
-            case 0:
-                r.tmin = k;
-                break;  // entry point on the plane
-            case 1:
-                r.tmax = k;
-                break;  // exit point on the plane
-            case 2:
-                r.tmin = r.tmax = k;
-                break;  // exit == entry, on the plane
-            default:
-                r.tmin = k;
-                r.tmax = k + 1.0f;  // short segment from the plane
+            case 0: r.tmin = k; break;               // entry point on the plane
+            case 1: r.tmax = k; break;               // exit point on the plane
+            case 2: r.tmin = r.tmax = k; break;      // exit == entry, on the plane
+            default: r.tmin = k; r.tmax = k + 1.0f;  // short segment from the plane
         }
         rays.push_back(r);
     }
@@ -361,12 +353,8 @@ TYPED_TEST(StackVariant, UntrustedAxes) {
         const int a = rng.between(0, 2);
         const float sign = rng.chance(50) ? 1.0f : -1.0f;
         switch (rng.between(0, 2)) {
-            case 0:
-                r.dir[a] = sign * std::ldexp(1.0f, -rng.between(101, 149));
-                break;
-            case 1:
-                r.dir[a] = sign * std::ldexp(1.0f, rng.between(101, 120));
-                break;
+            case 0: r.dir[a] = sign * std::ldexp(1.0f, -rng.between(101, 149)); break;
+            case 1: r.dir[a] = sign * std::ldexp(1.0f, rng.between(101, 120)); break;
             default:
                 r.org[a] = sign * std::ldexp(1.0f, rng.between(101, 110));
                 r.dir[a] = -sign * std::ldexp(1.0f, rng.between(95, 105));
@@ -448,8 +436,7 @@ std::vector<Ray> flat_cell_rays(std::uint32_t seed) {
             case 3:  // starting on x = 0
                 r.org[0] = 0.0f;
                 break;
-            default:
-                randomize_interval(rng, r);
+            default: randomize_interval(rng, r);
         }
         if (r.dir[0] == 0.0f && r.dir[1] == 0.0f && r.dir[2] == 0.0f) r.dir[2] = 1.0f;
         rays.push_back(r);

@@ -24,26 +24,16 @@ using oracle::Rational;
 
 const char* property_name(Property p) {
     switch (p) {
-        case Property::SC:
-            return "SC";
-        case Property::RC:
-            return "RC";
-        case Property::PC:
-            return "PC";
-        case Property::D:
-            return "D";
-        case Property::W:
-            return "W";
-        case Property::T:
-            return "T";
-        case Property::AH:
-            return "AH";
-        case Property::BR:
-            return "BR";
-        case Property::BT:
-            return "BT";
-        case Property::PR:
-            return "PR";
+        case Property::SC: return "SC";
+        case Property::RC: return "RC";
+        case Property::PC: return "PC";
+        case Property::D: return "D";
+        case Property::W: return "W";
+        case Property::T: return "T";
+        case Property::AH: return "AH";
+        case Property::BR: return "BR";
+        case Property::BT: return "BT";
+        case Property::PR: return "PR";
     }
     return "?";
 }

@@ -167,9 +167,7 @@ std::vector<Ray> vertex_rays(Rng& rng, const Box& bounds, std::span<const Triang
             case 1:  // starting at the target itself, in a random direction
                 r.org = target;
                 break;
-            default:
-                r.org = rng.point_in(box);
-                break;
+            default: r.org = rng.point_in(box); break;
         }
         r.dir = target - r.org;
         if (r.dir == Vec3{}) r.dir = random_direction(rng);
@@ -293,35 +291,19 @@ Ray malformed(Ray r, std::size_t kind) {
         return r;
     };
     switch (kind - 18) {
-        case 0:
-            r.dir = {0.0f, 0.0f, 0.0f};
-            return r;
-        case 1:
-            r.dir = {-0.0f, 0.0f, -0.0f};
-            return r;
-        case 2:
-            r.dir = {-0.0f, -0.0f, -0.0f};
-            return with(r.tmin, 10.0f);
-        case 3:
-            return with(2.0f, 1.0f);  // tmin > tmax
-        case 4:
-            return with(std::nextafter(1.0f, 2.0f), 1.0f);
-        case 5:
-            return with(kInf, 1.0f);
-        case 6:
-            return with(-1.0f, r.tmax);  // negative tmin
-        case 7:
-            return with(-0x1p-149f, r.tmax);  // the smallest negative tmin
-        case 8:
-            return with(-kInf, r.tmax);
-        case 9:
-            return with(kNaN, r.tmax);
-        case 10:
-            return with(r.tmin, kNaN);
-        case 11:
-            return with(kNaN, kNaN);
-        default:
-            return with(0.0f, -1.0f);
+        case 0: r.dir = {0.0f, 0.0f, 0.0f}; return r;
+        case 1: r.dir = {-0.0f, 0.0f, -0.0f}; return r;
+        case 2: r.dir = {-0.0f, -0.0f, -0.0f}; return with(r.tmin, 10.0f);
+        case 3: return with(2.0f, 1.0f);  // tmin > tmax
+        case 4: return with(std::nextafter(1.0f, 2.0f), 1.0f);
+        case 5: return with(kInf, 1.0f);
+        case 6: return with(-1.0f, r.tmax);       // negative tmin
+        case 7: return with(-0x1p-149f, r.tmax);  // the smallest negative tmin
+        case 8: return with(-kInf, r.tmax);
+        case 9: return with(kNaN, r.tmax);
+        case 10: return with(r.tmin, kNaN);
+        case 11: return with(kNaN, kNaN);
+        default: return with(0.0f, -1.0f);
     }
 }
 

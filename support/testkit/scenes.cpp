@@ -170,8 +170,7 @@ std::vector<Triangle> dyadic_grid_scene(std::uint32_t seed, std::size_t count, i
                 t.v2[b] = std::clamp(c[b] - step * static_cast<float>(rng.between(1, 6)), -limit, limit);
                 break;
             }
-            default:
-                break;
+            default: break;
         }
         out.push_back(t);
     }

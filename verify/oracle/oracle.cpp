@@ -80,24 +80,18 @@ Shape shape_of(const Triangle& t) {
 // has_on for the point piece; do_intersect for the others (all non-degenerate here).
 bool piece_touches(const P3& p, const Shape& s) {
     switch (s.kind) {
-        case Shape::triangle:
-            return s.tri.has_on(p);
-        case Shape::segment:
-            return s.seg.has_on(p);
-        case Shape::point:
-            return p == s.pt;
+        case Shape::triangle: return s.tri.has_on(p);
+        case Shape::segment: return s.seg.has_on(p);
+        case Shape::point: return p == s.pt;
     }
     return false;
 }
 template <class Linear>
 bool piece_touches(const Linear& l, const Shape& s) {
     switch (s.kind) {
-        case Shape::triangle:
-            return CGAL::do_intersect(l, s.tri);
-        case Shape::segment:
-            return CGAL::do_intersect(l, s.seg);
-        case Shape::point:
-            return l.has_on(s.pt);
+        case Shape::triangle: return CGAL::do_intersect(l, s.tri);
+        case Shape::segment: return CGAL::do_intersect(l, s.seg);
+        case Shape::point: return l.has_on(s.pt);
     }
     return false;
 }
@@ -127,10 +121,8 @@ std::optional<Rational> piece_contact(const P3& p, const Shape& shape, const Seg
 template <class Linear>
 std::optional<Rational> piece_contact(const Linear& l, const Shape& shape, const Segment& s) {
     switch (shape.kind) {
-        case Shape::triangle:
-            return smallest_parameter(CGAL::intersection(l, shape.tri), s);
-        case Shape::segment:
-            return smallest_parameter(CGAL::intersection(l, shape.seg), s);
+        case Shape::triangle: return smallest_parameter(CGAL::intersection(l, shape.tri), s);
+        case Shape::segment: return smallest_parameter(CGAL::intersection(l, shape.seg), s);
         case Shape::point:
             if (!l.has_on(shape.pt)) return std::nullopt;
             return parameter(shape.pt, s);
@@ -226,12 +218,9 @@ bool touches(const Triangle& tri, const Box& box) {
     const Shape shape = shape_of(tri);
     const C3 c = cuboid(box);
     switch (shape.kind) {
-        case Shape::triangle:
-            return CGAL::do_intersect(shape.tri, c);
-        case Shape::segment:
-            return CGAL::do_intersect(shape.seg, c);
-        case Shape::point:
-            return !c.has_on_unbounded_side(shape.pt);
+        case Shape::triangle: return CGAL::do_intersect(shape.tri, c);
+        case Shape::segment: return CGAL::do_intersect(shape.seg, c);
+        case Shape::point: return !c.has_on_unbounded_side(shape.pt);
     }
     return false;
 }
