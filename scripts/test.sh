@@ -24,6 +24,8 @@ if [ "$artifacts" -ne 0 ]; then
   exit 1
 fi
 
-cmake --preset release >/dev/null
+# The options are given, not left to the cache: scripts/run.sh configures the same build
+# directory with the tests off, and a cached OFF would leave ctest with nothing to run.
+cmake --preset release -DKDTRAV_TESTS=ON -DKDTRAV_TOOLS=ON -DKDTRAV_VERIFY=ON >/dev/null
 cmake --build --preset release -j "$jobs"
 ctest --preset release
