@@ -118,6 +118,20 @@ add_executable(target_test)
 target_link_libraries(target_test PRIVATE target_test_code kdtrav)
 kdtrav_firmware_image(target_test)
 
+# Instructions per ray of every variant (report.sh), counted by the icount timer.
+add_executable(ray_cost ray_cost.cpp icount.c)
+target_link_libraries(ray_cost PRIVATE kdtrav)
+target_compile_options(ray_cost PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${KDTRAV_FLAGS}>
+                       $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror>)
+kdtrav_firmware_image(ray_cost)
+
+# QEMU with a virtual clock of 2^8 ns per instruction, 6.4 timer ticks (icount.h,
+# TOOLCHAIN.md section 8).
+set(KDTRAV_QEMU_ICOUNT ${CMAKE_CROSSCOMPILING_EMULATOR})
+list(FIND KDTRAV_QEMU_ICOUNT -kernel kernel_at)
+list(INSERT KDTRAV_QEMU_ICOUNT ${kernel_at} -icount shift=8)
+string(JOIN " " icount_command ${KDTRAV_QEMU_ICOUNT})
+
 # Proof that the ban has teeth: an image that calls malloc must fail to link. Not part
 # of `all`; the heap_ban_catches_malloc test builds it and expects the link error.
 add_library(heap_probe_code OBJECT tools/heap_probe.cpp)
@@ -153,6 +167,8 @@ add_test(NAME firmware_report
                  --size ${KDTRAV_ARM_SIZE} --nm ${KDTRAV_ARM_NM} --stack-report ${host_bin}/stack_report
                  --budget ${KDTRAV_FW_STACK_BUDGET} --elf $<TARGET_FILE:target_test> --lib $<TARGET_FILE:kdtrav>
                  --objects $<TARGET_OBJECTS:target_test_code> $<TARGET_OBJECTS:kdtrav>
+                 --ray-cost $<TARGET_FILE:ray_cost> --icount "${icount_command}"
+                 --json ${CMAKE_BINARY_DIR}/firmware_report.json --tables ${CMAKE_BINARY_DIR}/firmware_tables.md
                  -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
          COMMAND_EXPAND_LISTS)
 set_tests_properties(firmware_report PROPERTIES TIMEOUT 120)

@@ -4,7 +4,8 @@
 # docs/firmware.md shows its output).
 #
 #   report.sh --size SIZE --nm NM --stack-report TOOL --budget BYTES --elf IMAGE.elf
-#             --lib LIB.a --objects OBJ... -- EMULATOR... IMAGE.elf
+#             --lib LIB.a --objects OBJ... [--ray-cost RAY_COST.elf --icount "EMULATOR..."
+#             --json OUT.json --tables OUT.md] -- EMULATOR... IMAGE.elf
 #
 #  1. image size (text/data/bss), and its bytes by origin from the linker map
 #     (library objects, test code, startup, libgcc, libc/libm) after --gc-sections;
@@ -13,10 +14,14 @@
 #     and any-hit query through fw::trace_one<V, Q>): worst-case stack from the objects'
 #     -fcallgraph-info files and the code it reaches in the image
 #     (tools/stack_report.cpp), with --budget as the stack limit;
-#  4. the stack high-water mark measured on the target (the image paints its stack).
+#  4. the stack high-water mark measured on the target (the image paints its stack);
+#  5. with --ray-cost: instructions per ray of every variant (ray_cost.cpp under QEMU
+#     with -icount), joined with each variant's code and stack in that image, and the
+#     issue's targets; written as JSON (--json) and as the Markdown tables of
+#     docs/firmware.md (--tables; scripts/firmware_report.sh puts them into the page).
 # Exit status: non-zero if the stack analysis exceeds the budget or the image fails.
 set -u
-size= nm= stack_tool= budget= elf= lib= objects=
+size= nm= stack_tool= budget= elf= lib= objects= ray_cost= icount= json= tables=
 while [ $# -gt 0 ]; do
   case $1 in
     --size) size=$2; shift 2 ;;
@@ -25,8 +30,12 @@ while [ $# -gt 0 ]; do
     --budget) budget=$2; shift 2 ;;
     --elf) elf=$2; shift 2 ;;
     --lib) lib=$2; shift 2 ;;
+    --ray-cost) ray_cost=$2; shift 2 ;;
+    --icount) icount=$2; shift 2 ;;
+    --json) json=$2; shift 2 ;;
+    --tables) tables=$2; shift 2 ;;
     --objects) shift
-      while [ $# -gt 0 ] && [ "$1" != "--" ]; do objects="$objects $1"; shift; done ;;
+      while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do objects="$objects $1"; shift; done ;;
     --) shift; break ;;
     *) echo "report.sh: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -110,4 +119,96 @@ echo
 echo "== 4. Stack measured on the target (painted stack, whole test run)"
 out=$("$@" </dev/null 2>&1) || { echo "report.sh: the image failed under the emulator:"; echo "$out"; status=1; }
 printf '%s\n' "$out" | grep 'stack high water' | sed 's/^ */  /'
+high_water=$(printf '%s\n' "$out" | sed -n 's/.*stack high water \([0-9]*\).*/\1/p')
+
+[ -n "$ray_cost" ] || exit $status
+echo
+echo "== 5. Instructions per ray ($(basename "$ray_cost") under QEMU -icount), code and stack per variant"
+# shellcheck disable=SC2086  # $icount is the emulator's command line
+costs=$($icount "$ray_cost" </dev/null 2>&1) || { echo "report.sh: $(basename "$ray_cost") failed:"; echo "$costs"; status=1; }
+printf '%s\n' "$costs"
+dir=$(dirname "$ray_cost")
+rc_symbols=${ray_cost%.elf}.symbols rc_tsv=${ray_cost%.elf}.entry_points.tsv
+"$nm" -S "$ray_cost" >"$rc_symbols"
+rc_cis=
+for ci in "$dir"/CMakeFiles/ray_cost.dir/*.ci; do [ -f "$ci" ] && rc_cis="$rc_cis $ci"; done
+for o in $objects; do case $o in */kdtrav.dir/*) [ -f "${o%.*}.ci" ] && rc_cis="$rc_cis ${o%.*}.ci" ;; esac; done
+# The loader is an entry point once the library has one.
+set -- --root 'kdtrav::build(' --root 'kdtrav::validate_tree(' --root 'fw::trace_one<'
+grep -q '_ZN6kdtrav10open_image' "$rc_symbols" && set -- "$@" --root 'kdtrav::open_image('
+# shellcheck disable=SC2086
+"$stack_tool" --budget "$budget" --sizes "$rc_symbols" --tsv "$rc_tsv" --strip 'kdtrav::' "$@" \
+  --recursion 'std::__introsort_loop=64' $rc_cis >/dev/null || status=1
+commit=$(git -C "$(dirname "$0")" describe --always --dirty 2>/dev/null || echo unknown)
+compiler=$("${size%size}g++" --version 2>/dev/null | head -1)
+printf '%s\n' "$costs" | awk -v symbols="$rc_symbols" -v tsv="$rc_tsv" -v json="${json:-/dev/null}" \
+  -v tables="${tables:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
+function num(x) { return x == "" ? "null" : x }
+function thousands(n,   s, out) { if (n == "") return "-"; s = sprintf("%d", n); out = ""; while (length(s) > 3) { out = "," substr(s, length(s) - 2) out; s = substr(s, 1, length(s) - 3) } return s out }
+function row(a, b, c, d, e) { printf "| %s | %s | %s | %s | %s |\n", a, b, c, d, e > tables }
+BEGIN {
+  while ((getline line < symbols) > 0) { split(line, f, " "); if (f[3] ~ /^[TtWw]$/) at[f[1]] = f[4] }
+  FS = "\t"
+  # Overloads (build of a soup, of an indexed mesh) share a row: the larger figures.
+  while ((getline line < tsv) > 0) {
+    split(line, f, "\t"); s = f[4]; l = f[5]
+    if (l !~ /^fw::trace_one/) { s = l; if (!(s in label)) order[++entries] = s }
+    if (!(s in stack) || f[1] + 0 > stack[s]) stack[s] = f[1] + 0
+    if (!(s in code) || f[2] + 0 > code[s]) code[s] = f[2] + 0
+    label[s] = l
+  }
+  FS = " "
+}
+$1 == "ray_cost" && $3 == "rays" {
+  n = ++variants; name[n] = $2; mean[n] = $6; worst[n] = $8; worst_ray[n] = $10
+  a = $12; sub(/^0x/, "", a); sym[n] = at[a]
+}
+END {
+  printf "{\n  \"generated_by\": \"firmware/report.sh\",\n  \"commit\": \"%s\",\n  \"compiler\": \"%s\",\n", commit, compiler > json
+  printf "  \"target\": \"Cortex-M4F (mps2-an386 under QEMU), -Os\",\n  \"stack_high_water\": %s,\n", num(high_water) > json
+  printf "  \"entry_points\": [" > json
+  sep = ""
+  for (i = 1; i <= entries; ++i) {
+    s = order[i]
+    printf "%s\n    {\"name\": \"%s\", \"stack_bytes\": %s, \"code_bytes\": %s}", sep, label[s], stack[s], code[s] > json; sep = ","
+  }
+  printf "\n  ],\n  \"variants\": [" > json
+  best_code = -1
+  for (i = 1; i <= variants; ++i) {
+    s = sym[i]
+    printf "%s\n    {\"name\": \"%s\", \"code_bytes\": %s, \"stack_bytes\": %s, \"mean_instructions_per_ray\": %s, \"worst_instructions_per_ray\": %s, \"worst_ray\": %s}", \
+      (i > 1 ? "," : ""), name[i], num(code[s]), num(stack[s]), mean[i], worst[i], worst_ray[i] > json
+    if (name[i] != "brute-force" && code[s] != "" && (best_code < 0 || code[s] + 0 < best_code)) { best_code = code[s] + 0; smallest = name[i] }
+    if (stack[s] + 0 > worst_stack) { worst_stack = stack[s] + 0; deepest = name[i] }
+    if (name[i] == "recursive-direction") { rd_mean = mean[i]; rd_worst = worst[i] }
+  }
+  printf "\n  ],\n  \"targets\": [" > json
+  nt = 0
+  t_name[++nt] = "recursive-direction mean instructions per ray"; t_limit[nt] = 2500; t_value[nt] = rd_mean
+  t_name[++nt] = "recursive-direction worst instructions per ray"; t_limit[nt] = 25000; t_value[nt] = rd_worst
+  t_name[++nt] = "smallest tree variant with its intersector, code bytes (" smallest ")"; t_limit[nt] = 4096; t_value[nt] = best_code
+  t_name[++nt] = "worst stack of a query, bytes (" deepest ")"; t_limit[nt] = 1024; t_value[nt] = worst_stack
+  for (i = 1; i <= entries; ++i) if (label[order[i]] == "kdtrav::open_image") open_stack = stack[order[i]]
+  t_name[++nt] = "open_image stack, bytes"; t_limit[nt] = 512; t_value[nt] = open_stack
+  for (i = 1; i <= nt; ++i)
+    printf "%s\n    {\"name\": \"%s\", \"limit\": %d, \"measured\": %s, \"met\": %s}", (i > 1 ? "," : ""), t_name[i], t_limit[i], \
+      num(t_value[i]), t_value[i] == "" ? "null" : (t_value[i] + 0 <= t_limit[i] ? "true" : "false") > json
+  printf "\n  ]\n}\n" > json
+
+  printf "<!-- generated by firmware/report.sh at %s (%s) -->\n\n", commit, compiler > tables
+  row("variant (closest hit)", "code bytes", "worst-case stack", "instructions per ray, mean", "worst")
+  row("---", "---:", "---:", "---:", "---:")
+  for (i = 1; i <= variants; ++i) row(name[i], thousands(code[sym[i]]), thousands(stack[sym[i]]), thousands(mean[i]), thousands(worst[i]))
+  printf "\n" > tables
+  printf "| entry point | worst-case stack | code bytes |\n|---|---:|---:|\n" > tables
+  for (i = 1; i <= entries; ++i) {
+    s = order[i]
+    printf "| `%s` | %s | %s |\n", label[s], thousands(stack[s]), thousands(code[s]) > tables
+  }
+  printf "\n| target | limit | measured | met |\n|---|---:|---:|---|\n" > tables
+  for (i = 1; i <= nt; ++i)
+    printf "| %s | %s | %s | %s |\n", t_name[i], thousands(t_limit[i]), t_value[i] == "" ? "not measured" : thousands(t_value[i]), \
+      t_value[i] == "" ? "-" : (t_value[i] + 0 <= t_limit[i] ? "yes" : "**no**") > tables
+}'
+[ -n "$tables" ] && cat "$tables"
 exit $status

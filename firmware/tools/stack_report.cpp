@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Worst-case stack use from GCC's call-graph files (TOOLCHAIN.md section 7).
 //
-//   stack_report [--budget BYTES] [--sizes NM_OUTPUT] [--strip TEXT]... [--root TEXT]...
+//   stack_report [--budget BYTES] [--sizes NM_OUTPUT] [--tsv FILE] [--strip TEXT]... [--root TEXT]...
 //                [--indirect CALLER=TARGET]... [--recursion NAME=DEPTH]... FILE.ci...
 //
 // -fcallgraph-info=su writes, per translation unit, a VCG graph whose nodes carry each
@@ -24,6 +24,9 @@
 // which are assembly).
 //
 // --strip removes a text (a namespace prefix) from the names it prints.
+//
+// --tsv FILE also writes one line per entry point, "stack<TAB>code<TAB>unbounded<TAB>symbol<TAB>name"
+// (code -1 without --sizes, unbounded 0 or 1, symbol mangled), for report.sh's JSON.
 //
 // Exit status: 0; 1 if some root's worst case exceeds --budget or is unbounded, if a
 // --root matches nothing, or if a file cannot be read.
@@ -330,11 +333,18 @@ int main(int argc, char** argv) {
     std::vector<IndirectRule> indirect;
     std::vector<RecursionRule> recursion;
     Graph graph;
+    std::FILE* tsv = nullptr;
     bool ok = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--budget" && i + 1 < argc) {
             budget = std::strtol(argv[++i], nullptr, 10);
+        } else if (a == "--tsv" && i + 1 < argc) {
+            tsv = std::fopen(argv[++i], "w");
+            if (tsv == nullptr) {
+                std::fprintf(stderr, "stack_report: cannot write %s\n", argv[i]);
+                return 2;
+            }
         } else if (a == "--strip" && i + 1 < argc) {
             g_strip.emplace_back(argv[++i]);
         } else if (a == "--root" && i + 1 < argc) {
@@ -411,6 +421,9 @@ int main(int argc, char** argv) {
             }
             const std::string code_text = sizes.empty() ? "" : std::to_string(code);
             std::printf("  %6ld %7s  %-70s %s\n", w.bytes, code_text.c_str(), clip(name, 70).c_str(), notes.c_str());
+            if (tsv != nullptr)
+                std::fprintf(tsv, "%ld\t%ld\t%d\t%s\t%s\n", w.bytes, sizes.empty() ? -1L : code, w.unbounded ? 1 : 0,
+                             symbol_of(title).c_str(), name.c_str());
             if (budget >= 0 && (w.unbounded || w.bytes > budget)) {
                 std::fprintf(stderr, "stack_report: %s needs %ld bytes, over the budget of %ld\n", name.c_str(),
                              w.bytes, budget);
@@ -445,5 +458,6 @@ int main(int argc, char** argv) {
     }
     std::printf("\nDeepest chain per --root\n%s", details.c_str());
     if (budget >= 0) std::printf("\nBudget %ld bytes: %s\n", budget, ok ? "ok" : "EXCEEDED or unbounded");
+    if (tsv != nullptr && std::fclose(tsv) != 0) ok = false;
     return ok ? 0 : 1;
 }
