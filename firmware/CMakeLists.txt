@@ -162,13 +162,20 @@ set_tests_properties(heap_ban_catches_malloc PROPERTIES
                      PASS_REGULAR_EXPRESSION "undefined reference to [`']__wrap_malloc'")
 
 # Code size and stack tables; fails over KDTRAV_FW_STACK_BUDGET or on recursion.
+set(firmware_report_command ${KDTRAV_SH} ${CMAKE_CURRENT_SOURCE_DIR}/report.sh
+    --size ${KDTRAV_ARM_SIZE} --nm ${KDTRAV_ARM_NM} --stack-report ${host_bin}/stack_report
+    --budget ${KDTRAV_FW_STACK_BUDGET} --elf $<TARGET_FILE:target_test> --lib $<TARGET_FILE:kdtrav>
+    --ray-cost $<TARGET_FILE:ray_cost> --icount "${icount_command}"
+    --json ${CMAKE_BINARY_DIR}/firmware_report.json --tables ${CMAKE_BINARY_DIR}/firmware_tables.md
+    --baseline ${CMAKE_CURRENT_SOURCE_DIR}/report_baseline.json
+    --objects $<TARGET_OBJECTS:target_test_code> $<TARGET_OBJECTS:kdtrav>)
 add_test(NAME firmware_report
-         COMMAND ${KDTRAV_SH} ${CMAKE_CURRENT_SOURCE_DIR}/report.sh
-                 --size ${KDTRAV_ARM_SIZE} --nm ${KDTRAV_ARM_NM} --stack-report ${host_bin}/stack_report
-                 --budget ${KDTRAV_FW_STACK_BUDGET} --elf $<TARGET_FILE:target_test> --lib $<TARGET_FILE:kdtrav>
-                 --objects $<TARGET_OBJECTS:target_test_code> $<TARGET_OBJECTS:kdtrav>
-                 --ray-cost $<TARGET_FILE:ray_cost> --icount "${icount_command}"
-                 --json ${CMAKE_BINARY_DIR}/firmware_report.json --tables ${CMAKE_BINARY_DIR}/firmware_tables.md
-                 -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
+         COMMAND ${firmware_report_command} -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
          COMMAND_EXPAND_LISTS)
+# The same report, its tables written into docs/firmware.md (the page's figures).
+add_custom_target(firmware_docs
+  COMMAND ${firmware_report_command} --docs ${KDTRAV_ROOT}/docs/firmware.md
+          -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
+  DEPENDS target_test ray_cost
+  COMMAND_EXPAND_LISTS VERBATIM)
 set_tests_properties(firmware_report PROPERTIES TIMEOUT 120)

@@ -18,10 +18,12 @@
 #  5. with --ray-cost: instructions per ray of every variant (ray_cost.cpp under QEMU
 #     with -icount), joined with each variant's code and stack in that image, and the
 #     issue's targets; written as JSON (--json) and as the Markdown tables of
-#     docs/firmware.md (--tables; scripts/firmware_report.sh puts them into the page).
+#     docs/firmware.md (--tables); with --docs PAGE.md also into that page, between its
+#     "<!-- report:begin -->" and "<!-- report:end -->" lines. --baseline OLD.json (an
+#     earlier report's JSON) adds its figures to the targets table as "before".
 # Exit status: non-zero if the stack analysis exceeds the budget or the image fails.
 set -u
-size= nm= stack_tool= budget= elf= lib= objects= ray_cost= icount= json= tables=
+size= nm= stack_tool= budget= elf= lib= objects= ray_cost= icount= json= tables= docs= baseline=
 while [ $# -gt 0 ]; do
   case $1 in
     --size) size=$2; shift 2 ;;
@@ -34,6 +36,8 @@ while [ $# -gt 0 ]; do
     --icount) icount=$2; shift 2 ;;
     --json) json=$2; shift 2 ;;
     --tables) tables=$2; shift 2 ;;
+    --docs) docs=$2; shift 2 ;;
+    --baseline) baseline=$2; shift 2 ;;
     --objects) shift
       while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do objects="$objects $1"; shift; done ;;
     --) shift; break ;;
@@ -142,7 +146,7 @@ grep -q '_ZN6kdtrav10open_image' "$rc_symbols" && set -- "$@" --root 'kdtrav::op
 commit=$(git -C "$(dirname "$0")" describe --always --dirty 2>/dev/null || echo unknown)
 compiler=$("${size%size}g++" --version 2>/dev/null | head -1)
 printf '%s\n' "$costs" | awk -v symbols="$rc_symbols" -v tsv="$rc_tsv" -v json="${json:-/dev/null}" \
-  -v tables="${tables:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
+  -v tables="${tables:-/dev/null}" -v baseline="${baseline:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
 function num(x) { return x == "" ? "null" : x }
 function thousands(n,   s, out) { if (n == "") return "-"; s = sprintf("%d", n); out = ""; while (length(s) > 3) { out = "," substr(s, length(s) - 2) out; s = substr(s, 1, length(s) - 3) } return s out }
 function row(a, b, c, d, e) { printf "| %s | %s | %s | %s | %s |\n", a, b, c, d, e > tables }
@@ -158,6 +162,10 @@ BEGIN {
     label[s] = l
   }
   FS = " "
+  while ((getline line < baseline) > 0) {
+    if (line ~ /"commit":/) { base_commit = line; sub(/.*"commit": "/, "", base_commit); sub(/".*/, "", base_commit) }
+    if (line ~ /"limit":/) { v = line; sub(/.*"measured": /, "", v); sub(/,.*/, "", v); before[++nb] = v }
+  }
 }
 $1 == "ray_cost" && $3 == "rays" {
   n = ++variants; name[n] = $2; mean[n] = $6; worst[n] = $8; worst_ray[n] = $10
@@ -205,10 +213,18 @@ END {
     s = order[i]
     printf "| `%s` | %s | %s |\n", label[s], thousands(stack[s]), thousands(code[s]) > tables
   }
-  printf "\n| target | limit | measured | met |\n|---|---:|---:|---|\n" > tables
+  printf "\n| target | limit | before (%s) | measured | met |\n|---|---:|---:|---:|---|\n", nb ? base_commit : "no baseline" > tables
   for (i = 1; i <= nt; ++i)
-    printf "| %s | %s | %s | %s |\n", t_name[i], thousands(t_limit[i]), t_value[i] == "" ? "not measured" : thousands(t_value[i]), \
-      t_value[i] == "" ? "-" : (t_value[i] + 0 <= t_limit[i] ? "yes" : "**no**") > tables
+    printf "| %s | %s | %s | %s | %s |\n", t_name[i], thousands(t_limit[i]), before[i] == "" || before[i] == "null" ? "-" : thousands(before[i]),
+      t_value[i] == "" ? "not measured" : thousands(t_value[i]), t_value[i] == "" ? "-" : (t_value[i] + 0 <= t_limit[i] ? "yes" : "**no**") > tables
 }'
 [ -n "$tables" ] && cat "$tables"
+if [ -n "$docs" ] && [ -n "$tables" ]; then
+  grep -q '^<!-- report:begin -->$' "$docs" && grep -q '^<!-- report:end -->$' "$docs" ||
+    { echo "report.sh: $docs has no report:begin/report:end lines" >&2; exit 1; }
+  awk -v tables="$tables" '
+    /^<!-- report:begin -->$/ { print; while ((getline l < tables) > 0) print l; skip = 1; next }
+    /^<!-- report:end -->$/ { skip = 0 }
+    !skip' "$docs" >"$docs.new" && mv "$docs.new" "$docs" && echo "report.sh: tables written into $docs"
+fi
 exit $status
