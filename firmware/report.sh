@@ -20,10 +20,13 @@
 #     issue's targets; written as JSON (--json) and as the Markdown tables of
 #     docs/firmware.md (--tables); with --docs PAGE.md also into that page, between its
 #     "<!-- report:begin -->" and "<!-- report:end -->" lines. --baseline OLD.json (an
-#     earlier report's JSON) adds its figures to the targets table as "before".
+#     earlier report's JSON) adds its figures to the targets table as "before". With
+#     --c-api FIRMWARE.elf --c-api-ci FILE.ci... (a firmware that uses the C API, the
+#     rangefinder): stack and code of the C API's entry points and of open_image there,
+#     and the code of the whole firmware reachable from its main.
 # Exit status: non-zero if the stack analysis exceeds the budget or the image fails.
 set -u
-size= nm= stack_tool= budget= elf= lib= objects= ray_cost= icount= json= tables= docs= baseline=
+size= nm= stack_tool= budget= elf= lib= objects= ray_cost= icount= json= tables= docs= baseline= c_api= c_api_cis=
 while [ $# -gt 0 ]; do
   case $1 in
     --size) size=$2; shift 2 ;;
@@ -38,6 +41,9 @@ while [ $# -gt 0 ]; do
     --tables) tables=$2; shift 2 ;;
     --docs) docs=$2; shift 2 ;;
     --baseline) baseline=$2; shift 2 ;;
+    --c-api) c_api=$2; shift 2 ;;
+    --c-api-ci) shift
+      while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do c_api_cis="$c_api_cis $1"; shift; done ;;
     --objects) shift
       while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do objects="$objects $1"; shift; done ;;
     --) shift; break ;;
@@ -143,6 +149,20 @@ grep -q '_ZN6kdtrav10open_image' "$rc_symbols" && set -- "$@" --root 'kdtrav::op
 # shellcheck disable=SC2086
 "$stack_tool" --budget "$budget" --sizes "$rc_symbols" --tsv "$rc_tsv" --strip 'kdtrav::' "$@" \
   --recursion 'std::__introsort_loop=64' $rc_cis >/dev/null || status=1
+if [ -n "$c_api" ]; then
+  api_symbols=${c_api%.elf}.symbols api_tsv=${c_api%.elf}.entry_points.tsv
+  "$nm" -S "$c_api" >"$api_symbols"
+  set -- --root 'main('
+  for fn in kdtrav_scene_open kdtrav_closest_hit kdtrav_any_hit kdtrav_self_check; do
+    grep -q " $fn\$" "$api_symbols" && set -- "$@" --root "$fn("
+  done
+  grep -q '_ZN6kdtrav10open_image' "$api_symbols" && set -- "$@" --root 'kdtrav::open_image('
+  grep -q '_ZN6kdtrav13validate_tree' "$api_symbols" && set -- "$@" --root 'kdtrav::validate_tree('
+  # shellcheck disable=SC2086
+  "$stack_tool" --budget "$budget" --sizes "$api_symbols" --tsv "$api_tsv" --strip 'kdtrav::' "$@" \
+    $c_api_cis >/dev/null || status=1
+  sed "s/\tmain\$/\t$(basename "${c_api%.elf}"): main, everything it reaches/" "$api_tsv" >>"$rc_tsv"
+fi
 commit=$(git -C "$(dirname "$0")" describe --always --dirty 2>/dev/null || echo unknown)
 compiler=$("${size%size}g++" --version 2>/dev/null | head -1)
 printf '%s\n' "$costs" | awk -v symbols="$rc_symbols" -v tsv="$rc_tsv" -v json="${json:-/dev/null}" \
