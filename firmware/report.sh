@@ -21,8 +21,8 @@
 #     docs/firmware.md (--tables); with --docs PAGE.md also into that page, between its
 #     "<!-- report:begin -->" and "<!-- report:end -->" lines. --baseline OLD.json (an
 #     earlier report's JSON) adds its figures to the targets table as "before". With
-#     --c-api FIRMWARE.elf --c-api-ci FILE.ci... (a firmware that uses the C API, the
-#     rangefinder): stack and code of the C API's entry points and of open_image there,
+#     --c-api FIRMWARE.elf --c-api-objects OBJ... (a firmware that uses the C API, the
+#     rangefinder, and its own objects; the library's come from --objects): stack and code of the C API's entry points and of open_image there,
 #     and the code of the whole firmware reachable from its main.
 # Exit status: non-zero if the stack analysis exceeds the budget or the image fails.
 set -u
@@ -42,8 +42,8 @@ while [ $# -gt 0 ]; do
     --docs) docs=$2; shift 2 ;;
     --baseline) baseline=$2; shift 2 ;;
     --c-api) c_api=$2; shift 2 ;;
-    --c-api-ci) shift
-      while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do c_api_cis="$c_api_cis $1"; shift; done ;;
+    --c-api-objects) shift
+      while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do c_api_cis="$c_api_cis ${1%.*}.ci"; shift; done ;;
     --objects) shift
       while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do objects="$objects $1"; shift; done ;;
     --) shift; break ;;
@@ -55,10 +55,10 @@ done
 status=0
 map=${elf%.elf}.map
 
-echo "== 1. Image $(basename "$elf") ($(basename "$map"), after --gc-sections)"
-"$size" "$elf"
-echo
-awk '
+# Bytes by origin (library object, libgcc, libc, the program's own objects) from a linker
+# map, text + rodata under "text".
+origins() {
+  awk '
 function hex(s,   i, c, v) {
   v = 0; s = tolower(s); sub(/^0x/, "", s)
   for (i = 1; i <= length(s); ++i) { c = index("0123456789abcdef", substr(s, i, 1)); v = v * 16 + c - 1 }
@@ -71,7 +71,7 @@ function origin(f) {
   if (f ~ /libgcc\.a/) return "libgcc (soft double, 64-bit division)"
   if (f ~ /libm\.a|libm_nano\.a/) return "newlib libm (log2, lround)"
   if (f ~ /libc\.a|libc_nano\.a|libg_nano\.a/) return "newlib libc (memcpy, memmove, memset)"
-  return f
+  sub(/.*\//, "", f); return f
 }
 function add(sec, sz, f,   o) {
   if (hex(sz) == 0) return
@@ -97,7 +97,13 @@ END {
     tt += text[o]; td += data[o]; tb += bss[o]
   }
   printf "  %8d %8d %8d  total\n", tt, td, tb
-}' "$map"
+}' "$1"
+}
+
+echo "== 1. Image $(basename "$elf") ($(basename "$map"), after --gc-sections)"
+"$size" "$elf"
+echo
+origins "$map"
 
 echo
 echo "== 2. Library archive $(basename "$lib") per object (before --gc-sections)"
@@ -158,15 +164,20 @@ if [ -n "$c_api" ]; then
   done
   grep -q '_ZN6kdtrav10open_image' "$api_symbols" && set -- "$@" --root 'kdtrav::open_image('
   grep -q '_ZN6kdtrav13validate_tree' "$api_symbols" && set -- "$@" --root 'kdtrav::validate_tree('
+  for o in $objects; do case $o in */kdtrav.dir/*) [ -f "${o%.*}.ci" ] && c_api_cis="$c_api_cis ${o%.*}.ci" ;; esac; done
   # shellcheck disable=SC2086
   "$stack_tool" --budget "$budget" --sizes "$api_symbols" --tsv "$api_tsv" --strip 'kdtrav::' "$@" \
     $c_api_cis >/dev/null || status=1
+  echo
+  echo "== 6. $(basename "$c_api") by origin ($(basename "${c_api%.elf}.map"), text + rodata, after --gc-sections)"
+  api_origins=${c_api%.elf}.origins
+  origins "${c_api%.elf}.map" | tee "$api_origins"
   sed "s/\tmain\$/\t$(basename "${c_api%.elf}"): main, everything it reaches/" "$api_tsv" >>"$rc_tsv"
 fi
 commit=$(git -C "$(dirname "$0")" describe --always --dirty 2>/dev/null || echo unknown)
 compiler=$("${size%size}g++" --version 2>/dev/null | head -1)
 printf '%s\n' "$costs" | awk -v symbols="$rc_symbols" -v tsv="$rc_tsv" -v json="${json:-/dev/null}" \
-  -v tables="${tables:-/dev/null}" -v baseline="${baseline:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
+  -v tables="${tables:-/dev/null}" -v api_origins="${api_origins:-/dev/null}" -v baseline="${baseline:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
 function num(x) { return x == "" ? "null" : x }
 function thousands(n,   s, out) { if (n == "") return "-"; s = sprintf("%d", n); out = ""; while (length(s) > 3) { out = "," substr(s, length(s) - 2) out; s = substr(s, 1, length(s) - 3) } return s out }
 function row(a, b, c, d, e) { printf "| %s | %s | %s | %s | %s |\n", a, b, c, d, e > tables }
@@ -185,6 +196,11 @@ BEGIN {
   while ((getline line < baseline) > 0) {
     if (line ~ /"commit":/) { base_commit = line; sub(/.*"commit": "/, "", base_commit); sub(/".*/, "", base_commit) }
     if (line ~ /"limit":/) { v = line; sub(/.*"measured": /, "", v); sub(/,.*/, "", v); before[++nb] = v }
+  }
+  while ((getline line < api_origins) > 0) {
+    split(line, f, " "); if (f[1] !~ /^[0-9]+$/ || f[4] == "total") continue
+    o = line; sub(/^ *[0-9]+ +[0-9]+ +[0-9]+  /, "", o); flash_of[++no] = o; flash[no] = f[1] + 0
+    if (o ~ /^(kdtrav |libgcc)/) library_flash += f[1]
   }
 }
 $1 == "ray_cost" && $3 == "rays" {
@@ -210,7 +226,9 @@ END {
     if (stack[s] + 0 > worst_stack) { worst_stack = stack[s] + 0; deepest = name[i] }
     if (name[i] == "recursive-direction") { rd_mean = mean[i]; rd_worst = worst[i] }
   }
-  printf "\n  ],\n  \"targets\": [" > json
+  printf "\n  ],\n  \"c_api_firmware_flash\": [" > json
+  for (i = 1; i <= no; ++i) printf "%s\n    {\"origin\": \"%s\", \"text_rodata_bytes\": %d}", (i > 1 ? "," : ""), flash_of[i], flash[i] > json
+  printf "\n  ],\n  \"c_api_library_flash_bytes\": %s,\n  \"targets\": [", no ? library_flash + 0 : "null" > json
   nt = 0
   t_name[++nt] = "recursive-direction mean instructions per ray"; t_limit[nt] = 2500; t_value[nt] = rd_mean
   t_name[++nt] = "recursive-direction worst instructions per ray"; t_limit[nt] = 25000; t_value[nt] = rd_worst
@@ -232,6 +250,11 @@ END {
   for (i = 1; i <= entries; ++i) {
     s = order[i]
     printf "| `%s` | %s | %s |\n", label[s], thousands(stack[s]), thousands(code[s]) > tables
+  }
+  if (no) {
+    printf "\n| the rangefinder firmware by origin | flash bytes (text + rodata) |\n|---|---:|\n" > tables
+    for (i = 1; i <= no; ++i) printf "| %s | %s |\n", flash_of[i], thousands(flash[i]) > tables
+    printf "| **kdtrav in it**: its objects (C API, loader, traversal, intersector) and the libgcc helpers | **%s** |\n", thousands(library_flash) > tables
   }
   printf "\n| target | limit | before (%s) | measured | met |\n|---|---:|---:|---:|---|\n", nb ? base_commit : "no baseline" > tables
   for (i = 1; i <= nt; ++i)
