@@ -172,12 +172,17 @@ if [ -n "$c_api" ]; then
   echo "== 6. $(basename "$c_api") by origin ($(basename "${c_api%.elf}.map"), text + rodata, after --gc-sections)"
   api_origins=${c_api%.elf}.origins
   origins "${c_api%.elf}.map" | tee "$api_origins"
+  # shellcheck disable=SC2086
+  scan=$($icount "$c_api" </dev/null 2>&1) || { echo "report.sh: $(basename "$c_api") failed:"; echo "$scan"; status=1; }
+  printf '%s\n' "$scan"
+  scan_instructions=$(printf '%s\n' "$scan" | sed -n 's/.*instructions per scan \([0-9]*\).*/\1/p')
+  scan_beams=$(printf '%s\n' "$scan" | sed -n 's/.*scan: \([0-9]*\) beams.*/\1/p')
   sed "s/\tmain\$/\t$(basename "${c_api%.elf}"): main, everything it reaches/" "$api_tsv" >>"$rc_tsv"
 fi
 commit=$(git -C "$(dirname "$0")" describe --always --dirty 2>/dev/null || echo unknown)
 compiler=$("${size%size}g++" --version 2>/dev/null | head -1)
 printf '%s\n' "$costs" | awk -v symbols="$rc_symbols" -v tsv="$rc_tsv" -v json="${json:-/dev/null}" \
-  -v tables="${tables:-/dev/null}" -v api_origins="${api_origins:-/dev/null}" -v baseline="${baseline:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
+  -v tables="${tables:-/dev/null}" -v scan_instructions="${scan_instructions:-}" -v scan_beams="${scan_beams:-}" -v api_origins="${api_origins:-/dev/null}" -v baseline="${baseline:-/dev/null}" -v commit="$commit" -v compiler="$compiler" -v high_water="${high_water:-0}" '
 function num(x) { return x == "" ? "null" : x }
 function thousands(n,   s, out) { if (n == "") return "-"; s = sprintf("%d", n); out = ""; while (length(s) > 3) { out = "," substr(s, length(s) - 2) out; s = substr(s, 1, length(s) - 3) } return s out }
 function row(a, b, c, d, e) { printf "| %s | %s | %s | %s | %s |\n", a, b, c, d, e > tables }
@@ -228,7 +233,8 @@ END {
   }
   printf "\n  ],\n  \"c_api_firmware_flash\": [" > json
   for (i = 1; i <= no; ++i) printf "%s\n    {\"origin\": \"%s\", \"text_rodata_bytes\": %d}", (i > 1 ? "," : ""), flash_of[i], flash[i] > json
-  printf "\n  ],\n  \"c_api_library_flash_bytes\": %s,\n  \"targets\": [", no ? library_flash + 0 : "null" > json
+  printf "\n  ],\n  \"c_api_library_flash_bytes\": %s,\n", no ? library_flash + 0 : "null" > json
+  printf "  \"rangefinder_scan\": {\"beams\": %s, \"instructions\": %s},\n  \"targets\": [", num(scan_beams), num(scan_instructions) > json
   nt = 0
   t_name[++nt] = "recursive-direction mean instructions per ray"; t_limit[nt] = 2500; t_value[nt] = rd_mean
   t_name[++nt] = "recursive-direction worst instructions per ray"; t_limit[nt] = 25000; t_value[nt] = rd_worst
@@ -256,6 +262,9 @@ END {
     for (i = 1; i <= no; ++i) printf "| %s | %s |\n", flash_of[i], thousands(flash[i]) > tables
     printf "| **kdtrav in it**: its objects (C API, loader, traversal, intersector) and the libgcc helpers | **%s** |\n", thousands(library_flash) > tables
   }
+  if (scan_instructions != "")
+    printf "\nOne rangefinder scan (%s beams, closest hit through the C API, the digest included): %s instructions, %s per beam.\n", \
+      thousands(scan_beams), thousands(scan_instructions), thousands(int(scan_instructions / scan_beams + 0.5)) > tables
   printf "\n| target | limit | before (%s) | measured | met |\n|---|---:|---:|---:|---|\n", nb ? base_commit : "no baseline" > tables
   for (i = 1; i <= nt; ++i)
     printf "| %s | %s | %s | %s | %s |\n", t_name[i], thousands(t_limit[i]), before[i] == "" || before[i] == "null" ? "-" : thousands(before[i]),
