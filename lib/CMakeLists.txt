@@ -5,6 +5,7 @@ add_library(kdtrav STATIC
   src/build.cpp
   src/clip.cpp
   src/event_sweep.cpp
+  src/image.cpp
   src/rope_trees.cpp
   src/ropes.cpp
   src/tree.cpp

@@ -9,6 +9,7 @@ add_library(kdtrav_support STATIC
   progress.cpp
   ray_file.cpp
   scene.cpp
+  tree_image.cpp
 )
 target_include_directories(kdtrav_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_support PUBLIC kdtrav)

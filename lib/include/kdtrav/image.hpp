@@ -22,18 +22,52 @@
 namespace kdtrav {
 
 inline constexpr std::uint32_t kImageVersion = 1;     // the format version written and read
-inline constexpr std::size_t kImageAlignment = 8;     // an image starts on this boundary
+inline constexpr std::size_t kImageAlignment = 8;     // an image and each section start on this boundary
 inline constexpr std::size_t kImageVariantName = 32;  // bytes of the aux variant's name field
+
+// The byte layout of a version-1 image (docs/format.md, "Tree image"): offsets of the
+// header's fields, for tests and tools that inspect or deliberately damage an image.
+namespace image_layout {
+inline constexpr unsigned char kMagic[8] = {'K', 'D', 'T', 'R', 'A', 'V', 'I', 'M'};
+inline constexpr std::uint32_t kEndianMarker = 0x01020304u;  // reads 0x04030201 in the other byte order
+
+inline constexpr std::size_t kMagicOffset = 0;
+inline constexpr std::size_t kEndianOffset = 8;
+inline constexpr std::size_t kVersionOffset = 12;
+inline constexpr std::size_t kHeaderBytesOffset = 16;
+inline constexpr std::size_t kSectionsPresentOffset = 20;
+inline constexpr std::size_t kImageBytesOffset = 24;  // uint64
+inline constexpr std::size_t kNodeCountOffset = 32;
+inline constexpr std::size_t kReferenceCountOffset = 36;
+inline constexpr std::size_t kVertexCountOffset = 40;
+inline constexpr std::size_t kTriangleCountOffset = 44;
+inline constexpr std::size_t kDepthOffset = 48;
+inline constexpr std::size_t kMethodOffset = 52;
+inline constexpr std::size_t kTraversalCostOffset = 56;
+inline constexpr std::size_t kIntersectionCostOffset = 60;
+inline constexpr std::size_t kBoundsOffset = 64;  // 6 floats: lo x, y, z, hi x, y, z
+inline constexpr std::size_t kVariantNameOffset = 88;
+inline constexpr std::size_t kSectionTableOffset = 120;
+inline constexpr std::size_t kSectionEntryBytes = 24;  // uint64 offset, uint64 size, uint32 crc, uint32 zero
+inline constexpr std::size_t kHeaderCrcOffset = 240;   // CRC-32C of bytes [0, 240)
+inline constexpr std::size_t kHeaderBytes = 248;
+
+// Sections in the order they follow the header; bit (1 << section) of "sections present".
+enum Section : std::uint32_t { nodes, references, vertices, triangles, aux, count };
+inline constexpr std::uint32_t kRequiredSections = 0xFu;  // nodes, references, vertices, triangles
+
+constexpr std::size_t section_entry(Section s) { return kSectionTableOffset + s * kSectionEntryBytes; }
+}  // namespace image_layout
 
 // What an image holds, as a program uses it.
 struct ImageScene {
     TreeView tree;
-    IndexedMesh mesh;                       // primitive i of the tree is mesh.triangles[i]
+    IndexedMesh mesh;                         // primitive i of the tree is mesh.triangles[i]
     SplitMethod method = SplitMethod::sweep;  // how the tree was built (informative)
-    float traversal_cost = 0.0f;            // the build's SAH constants (informative)
+    float traversal_cost = 0.0f;              // the build's SAH constants (informative)
     float intersection_cost = 0.0f;
-    std::span<const std::byte> aux;   // a variant's auxiliary data, empty when absent
-    const char* aux_variant = "";     // that variant's registered name, "" when absent
+    std::span<const std::byte> aux;  // a variant's auxiliary data, empty when absent
+    const char* aux_variant = "";    // that variant's registered name, "" when absent
 };
 
 struct OpenedImage {
