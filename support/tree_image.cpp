@@ -64,6 +64,10 @@ bool read_aligned_file(const std::string& path, AlignedBytes& out, std::string& 
     return true;
 }
 
+bool write_bytes_file(const std::string& path, std::span<const std::byte> bytes, std::string& error) {
+    return detail::write_file_bytes(path, {reinterpret_cast<const char*>(bytes.data()), bytes.size()}, error);
+}
+
 std::string describe_refusal(const OpenedImage& image) {
     return std::string(status_name(image.status)) + " at byte " + std::to_string(image.error_offset);
 }

@@ -56,6 +56,9 @@ bool looks_like_image(std::span<const std::byte> bytes);
 // Reads a whole file into aligned storage; false with a message naming the file.
 bool read_aligned_file(const std::string& path, AlignedBytes& out, std::string& error);
 
+// Writes bytes as the whole file; false with a message naming the file.
+bool write_bytes_file(const std::string& path, std::span<const std::byte> bytes, std::string& error);
+
 // "image corrupt (checksum mismatch) at byte 1234": the status and the offending byte.
 std::string describe_refusal(const OpenedImage& image);
 

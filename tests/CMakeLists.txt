@@ -37,6 +37,17 @@ if(TARGET test_tool AND TARGET kdtrav_tool)
   target_compile_definitions(test_tool PRIVATE KDTRAV_TOOL_PATH="$<TARGET_FILE:kdtrav_tool>")
 endif()
 
+# Tree images through the tool: hits from an exported image equal hits from its mesh,
+# and damaged images are refused with their status and byte (tests/tool_image.sh).
+if(TARGET kdtrav_tool)
+  find_program(KDTRAV_BASH bash REQUIRED)
+  foreach(mode trace corrupt)
+    add_test(NAME tool_image_${mode}
+             COMMAND ${KDTRAV_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool_image.sh $<TARGET_FILE:kdtrav_tool>
+                     ${CMAKE_CURRENT_BINARY_DIR}/tool_image_${mode} ${mode})
+  endforeach()
+endif()
+
 # The package as a consumer sees it: install this build to a temporary prefix, then build
 # and run programs against it with find_package, add_subdirectory and pkg-config
 # (scripts/check_consumers.sh). Not with KDTRAV_FUZZ: a sanitizer-instrumented library is

@@ -23,10 +23,10 @@ int cmd_info(const std::vector<std::string>& args) {
         print_help(spec, std::cout);
         return kExitOk;
     }
-    const BuildConfig config = build_config_from(parsed);
-    const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
-    const support::BuiltScene scene = build_or_fail(mesh, config, true);
-    const TreeSummary tree = summarize(scene, config);
+    const Input input = load_input(parsed.positionals[0], build_config_from(parsed), true);
+    const support::Mesh& mesh = input.mesh;
+    const support::BuiltScene& scene = input.scene;
+    const TreeSummary tree = summarize(scene, input.config);
     std::ostream& out = text_stream(parsed);
     out << mesh.name << "\n";
     print_tree_summary(out, tree, false);

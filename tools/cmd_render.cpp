@@ -42,10 +42,10 @@ int cmd_render(const std::vector<std::string>& args) {
     const std::string variant = variant_from(parsed);
     const Shade shade = shade_from(parsed, Shade::normal);
     const CostMetric metric = cost_metric_from(parsed, shade);
-    const BuildConfig config = build_config_from(parsed);
 
-    const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
-    const support::BuiltScene scene = build_or_fail(mesh, config, true);
+    const Input input = load_input(parsed.positionals[0], build_config_from(parsed), true);
+    const support::Mesh& mesh = input.mesh;
+    const support::BuiltScene& scene = input.scene;
     const View view =
         trace_view(scene, variant, support::frame_box(support::bounds_of(scene.triangles), size.width, size.height));
     const std::vector<WrittenImage> images{
@@ -59,7 +59,7 @@ int cmd_render(const std::vector<std::string>& args) {
     if (wants_json(parsed)) {
         JsonWriter j(std::cout);
         begin_document(j, "render").field("mesh", mesh.name);
-        write_tree_summary(j, summarize(scene, config));
+        write_tree_summary(j, summarize(scene, input.config));
         write_render(j, variant, view, images);
         j.end_object();
     }

@@ -37,13 +37,13 @@ int cmd_trace(const std::vector<std::string>& args) {
     const std::string out_path = parsed.required("--out");
     const std::string variant = variant_from(parsed);
     const Query query = parsed.flag("--any-hit") ? Query::any_hit : Query::closest_hit;
-    const BuildConfig config = build_config_from(parsed);
 
     std::vector<Ray> rays;
     std::string error;
     if (!support::read_rays(rays_path, rays, error)) throw Failure(error);
-    const support::Mesh mesh = load_input_mesh(parsed.positionals[0]);
-    const support::BuiltScene scene = build_or_fail(mesh, config, true);
+    const Input input = load_input(parsed.positionals[0], build_config_from(parsed), true);
+    const support::Mesh& mesh = input.mesh;
+    const support::BuiltScene& scene = input.scene;
     std::vector<Hit> hits;
     const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits);
     if (!support::write_hits(out_path, hits, error)) throw Failure(error);

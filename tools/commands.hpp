@@ -12,6 +12,7 @@ namespace kdtrav::tool {
 
 int cmd_demo(const std::vector<std::string>& args);
 int cmd_build(const std::vector<std::string>& args);
+int cmd_export(const std::vector<std::string>& args);
 int cmd_info(const std::vector<std::string>& args);
 int cmd_render(const std::vector<std::string>& args);
 int cmd_rays(const std::vector<std::string>& args);

@@ -24,6 +24,7 @@ constexpr Command kCommands[] = {
     {"demo", cmd_demo,
      "build, render (kdtrav.png, cost heat map kdtrav-cost.png) and time the built-in scene; what `kdtrav` alone does"},
     {"build", cmd_build, "build a kd-tree over a mesh and print the build time and tree statistics"},
+    {"export", cmd_export, "write a mesh's tree image (file or C source) that commands and firmware open in place"},
     {"info", cmd_info, "tree statistics and memory of a mesh's kd-tree, with each variant's auxiliary bytes"},
     {"render", cmd_render, "render a mesh to a PNG image"},
     {"rays", cmd_rays, "write a ray file (primary or random rays) for a mesh"},
@@ -41,7 +42,8 @@ void print_usage(std::ostream& out) {
     for (const Command& c : kCommands) width = std::max(width, std::strlen(c.name));
     for (const Command& c : kCommands)
         out << "  " << c.name << std::string(width - std::strlen(c.name) + 2, ' ') << c.summary << "\n";
-    out << "\nMESH is a .ply or .obj file, or @default for the built-in scene.\n"
+    out << "\nMESH is a .ply, .obj or .stl file, a tree image from `kdtrav export` (used as it is, nothing\n"
+           "rebuilt), or @default for the built-in scene.\n"
            "Commands that print figures take --json (a JSON document on stdout).\n"
            "'kdtrav COMMAND --help' describes a command's options.\n";
 }
