@@ -8,8 +8,9 @@
 // the sections (canonical offsets, sizes from the counts, zero padding, checksums), and
 // the contents (vertices, indices, scene box, tree). A refusal is a Check: the status and
 // the byte offset of the field at fault. The passes keep no copy of the header (fields are
-// read where they lie), so open_image() stays within the 512 bytes of stack a boot-time
-// check may use (docs/firmware.md).
+// read where they lie) and are not inlined into each other (gnu::noinline), so their frames
+// do not add up: open_image()'s worst stack is its own small frame plus the tree check's,
+// within the 512 bytes a boot-time check may use (docs/firmware.md).
 #include "kdtrav/image.hpp"
 
 #include <bit>
@@ -87,7 +88,7 @@ struct Check {
 
 // Magic, byte order, version, header size and checksum: after this the header's
 // fields are the writer's.
-Check check_prefix(std::span<const std::byte> b) {
+[[gnu::noinline]] Check check_prefix(std::span<const std::byte> b) {
     if (reinterpret_cast<std::uintptr_t>(b.data()) % kImageAlignment != 0) return {Status::image_misaligned, 0};
     const std::size_t magic = b.size() < sizeof kMagic ? b.size() : sizeof kMagic;
     if (magic != 0 && std::memcmp(b.data(), kMagic, magic) != 0) return {Status::image_not_an_image, kMagicOffset};
@@ -103,7 +104,7 @@ Check check_prefix(std::span<const std::byte> b) {
 }
 
 // The header's own fields, now known to be as written.
-Check check_fields(std::span<const std::byte> b) {
+[[gnu::noinline]] Check check_fields(std::span<const std::byte> b) {
     if (load32(b, kHeaderCrcOffset + 4) != 0) return {Status::image_bad_layout, kHeaderCrcOffset + 4};
     const std::uint32_t present = load32(b, kSectionsPresentOffset);
     if ((present & kRequiredSections) != kRequiredSections || present >> Section::count != 0)
@@ -128,7 +129,7 @@ Check check_fields(std::span<const std::byte> b) {
 // Every section where the writer puts it: right after the previous one, 8-byte aligned,
 // its size what the header's count says, zero padding up to the next, its checksum
 // right. So sections cannot overlap and no byte of the image goes unchecked.
-Check check_sections(std::span<const std::byte> b) {
+[[gnu::noinline]] Check check_sections(std::span<const std::byte> b) {
     const std::uint32_t present = load32(b, kSectionsPresentOffset);
     const std::uint64_t total = b.size();  // == the image size field (check_fields)
     std::uint64_t at = kHeaderBytes;
@@ -168,10 +169,30 @@ std::span<const T> section(std::span<const std::byte> b, Section s) {
     return {reinterpret_cast<const T*>(b.data() + offset), size / sizeof(T)};
 }
 
+Box load_bounds(std::span<const std::byte> b) {
+    Box box;
+    for (int a = 0; a < 3; ++a) {
+        box.lo[a] = load_float(b, kBoundsOffset + 4 * static_cast<std::size_t>(a));
+        box.hi[a] = load_float(b, kBoundsOffset + 12 + 4 * static_cast<std::size_t>(a));
+    }
+    return box;
+}
+
+// The views the checked sections describe (their contents not yet checked).
+TreeView tree_of(std::span<const std::byte> b) {
+    return {section<Node>(b, Section::nodes), section<std::uint32_t>(b, Section::references), load_bounds(b),
+            load32(b, kDepthOffset), load32(b, kTriangleCountOffset)};
+}
+IndexedMesh mesh_of(std::span<const std::byte> b) {
+    return {section<Vec3>(b, Section::vertices), section<IndexTriple>(b, Section::triangles)};
+}
+
 // Vertices finite and within kMaxCoordinate (what build() demands of a mesh), every index
 // below the vertex count, every triangle inside the scene box (the root cell: a triangle
 // outside it would be missed by rays that hit it).
-Check check_mesh(std::span<const std::byte> b, const IndexedMesh& mesh, const Box& bounds) {
+[[gnu::noinline]] Check check_mesh(std::span<const std::byte> b) {
+    const IndexedMesh mesh = mesh_of(b);
+    const Box bounds = load_bounds(b);
     const std::size_t vertices_at = static_cast<std::size_t>(load64(b, section_entry(Section::vertices)));
     const std::size_t triangles_at = static_cast<std::size_t>(load64(b, section_entry(Section::triangles)));
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
@@ -187,8 +208,9 @@ Check check_mesh(std::span<const std::byte> b, const IndexedMesh& mesh, const Bo
     return {};
 }
 
-Check check_tree(std::span<const std::byte> b, const TreeView& tree) {
-    const detail::TreeFault fault = detail::check_tree(tree);
+// validate_tree() over the sections, with the byte of its fault.
+[[gnu::noinline]] Check check_tree(std::span<const std::byte> b) {
+    const detail::TreeFault fault = detail::check_tree(tree_of(b));
     using At = detail::TreeFault::At;
     switch (fault.at) {
         case At::none: return {};
@@ -204,25 +226,21 @@ Check check_tree(std::span<const std::byte> b, const TreeView& tree) {
     return {Status::invalid_tree, 0};
 }
 
-Box load_bounds(std::span<const std::byte> b) {
-    Box box;
-    for (int a = 0; a < 3; ++a) {
-        box.lo[a] = load_float(b, kBoundsOffset + 4 * static_cast<std::size_t>(a));
-        box.hi[a] = load_float(b, kBoundsOffset + 12 + 4 * static_cast<std::size_t>(a));
-    }
-    return box;
+// Every check, in order, each trusting what the ones before it proved.
+Check check_image(std::span<const std::byte> b) {
+    Check check = check_prefix(b);
+    if (check.ok()) check = check_fields(b);
+    if (check.ok()) check = check_sections(b);
+    if (check.ok()) check = check_mesh(b);
+    if (check.ok()) check = check_tree(b);
+    return check;
 }
 
-// The scene the checked sections describe (not yet checked for contents).
-ImageScene scene_of(std::span<const std::byte> b) {
-    ImageScene s;
-    s.tree.nodes = section<Node>(b, Section::nodes);
-    s.tree.references = section<std::uint32_t>(b, Section::references);
-    s.tree.bounds = load_bounds(b);
-    s.tree.depth = load32(b, kDepthOffset);
-    s.tree.primitive_count = load32(b, kTriangleCountOffset);
-    s.mesh.vertices = section<Vec3>(b, Section::vertices);
-    s.mesh.triangles = section<IndexTriple>(b, Section::triangles);
+// Fills the scene in place: a temporary ImageScene would add its 96 bytes (on a 32-bit
+// target) to open_image()'s frame.
+void fill_scene(std::span<const std::byte> b, ImageScene& s) {
+    s.tree = tree_of(b);
+    s.mesh = mesh_of(b);
     s.method = static_cast<SplitMethod>(load32(b, kMethodOffset));
     s.traversal_cost = load_float(b, kTraversalCostOffset);
     s.intersection_cost = load_float(b, kIntersectionCostOffset);
@@ -230,7 +248,6 @@ ImageScene scene_of(std::span<const std::byte> b) {
         s.aux = section<std::byte>(b, Section::aux);
         s.aux_variant = reinterpret_cast<const char*>(b.data() + kVariantNameOffset);
     }
-    return s;
 }
 
 // --- writing ---------------------------------------------------------------------------
@@ -279,15 +296,10 @@ std::span<const std::byte> section_source(const ImageContents& c, std::uint32_t 
 
 OpenedImage open_image(std::span<const std::byte> bytes) {
     OpenedImage out;
-    Check check = check_prefix(bytes);
-    if (check.ok()) check = check_fields(bytes);
-    if (check.ok()) check = check_sections(bytes);
-    if (check.ok()) {
-        out.scene = scene_of(bytes);
-        check = check_mesh(bytes, out.scene.mesh, out.scene.tree.bounds);
-        if (check.ok()) check = check_tree(bytes, out.scene.tree);
-    }
-    if (!check.ok()) out = OpenedImage{check.status, check.offset, {}};
+    const Check check = check_image(bytes);
+    out.status = check.status;
+    out.error_offset = check.offset;
+    if (check.ok()) fill_scene(bytes, out.scene);
     return out;
 }
 

@@ -3,6 +3,8 @@
 // can neither overflow memory nor loop: the walk reads the nodes once, front to back.
 #include "kdtrav/tree.hpp"
 
+#include <bit>
+
 #include "kdtrav/detail/float_bounds.hpp"
 #include "tree_check.hpp"
 
@@ -14,10 +16,11 @@ namespace {
 // and its right subtree [right, end), both non-empty; a leaf's range is itself. Because
 // the layout is depth-first, node i + 1 is always either the left child of an inner node i
 // or, after a leaf, the root of the nearest pending right subtree. So the walk keeps no
-// cells and no node stack, only each pending right subtree's end and depth: 5 bytes per
-// level, 320 bytes at kMaxTreeDepth (the old walk kept 28-byte entries with a cell, 2.6 KB
-// of stack), which is what lets validate_tree() and open_image() run at boot within
-// 512 bytes of stack. O(nodes).
+// cells and no node stack, only each pending right subtree's end, and one bit per level
+// of the current path saying which levels went left (their right subtree is pending):
+// the deepest such level is the depth to resume at. 264 bytes at kMaxTreeDepth (the old
+// walk kept a cell per level, 2.6 KB of stack), which is what lets validate_tree() and
+// open_image() run at boot within 512 bytes of stack. O(nodes).
 //
 // visit(node, index, depth) is called for each node before its layout is checked and
 // returns false to stop. Returns kWholeTree when the whole array is one valid tree
@@ -28,29 +31,30 @@ constexpr std::uint32_t kWholeTree = 0xFFFFFFFFu;  // no node index: nodes.size(
 template <class Visit>
 std::uint32_t walk(std::span<const Node> nodes, Visit&& visit) {
     if (nodes.empty() || nodes.size() > kMaxNodes) return 0;
-    const auto count = static_cast<std::uint32_t>(nodes.size());
+    static_assert(kMaxTreeDepth <= 64, "one bit of went_left per level");
     // Pending right subtrees belong to distinct ancestors of the current node, so there are
     // at most `depth` of them, and depth < kMaxTreeDepth whenever one is pushed.
     std::uint32_t pending_end[kMaxTreeDepth];
-    std::uint8_t pending_depth[kMaxTreeDepth];
-    std::uint32_t pending = 0, end = count, depth = 0;
+    std::uint64_t went_left = 0;  // bit d: the ancestor at depth d has its right subtree pending
+    std::uint32_t pending = 0, end = static_cast<std::uint32_t>(nodes.size()), depth = 0;
     for (std::uint32_t i = 0;; ++i) {
         const Node node = nodes[i];
         if (!visit(node, i, depth)) return i;
         if (node.is_leaf()) {
             if (end != i + 1) return i;
-            if (pending == 0) return kWholeTree;  // end == count: the root's range is complete
-            // The next node, i + 1, roots the pending right subtree (its end > i + 1).
-            --pending;
-            end = pending_end[pending];
-            depth = pending_depth[pending];
+            if (pending == 0) return kWholeTree;  // end == nodes.size(): the root's range is complete
+            // The next node, i + 1, roots the right subtree of the deepest ancestor that
+            // went left (its end > i + 1).
+            const auto level = static_cast<std::uint32_t>(std::bit_width(went_left)) - 1;
+            went_left &= ~(std::uint64_t{1} << level);
+            depth = level + 1;
+            end = pending_end[--pending];
             continue;
         }
         const std::uint32_t right = node.right_child();
         if (right <= i + 1 || right >= end || depth >= kMaxTreeDepth) return i;
-        pending_end[pending] = end;
-        pending_depth[pending] = static_cast<std::uint8_t>(depth + 1);
-        ++pending;
+        pending_end[pending++] = end;
+        went_left |= std::uint64_t{1} << depth;
         end = right;
         ++depth;
     }

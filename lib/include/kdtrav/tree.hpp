@@ -32,8 +32,9 @@ struct TreeView {
 // have proven error bounds), children laid out depth-first (left child
 // at i + 1, right child inside the parent's subtree range, so each node has exactly one
 // parent and every descent moves forward), leaf ranges inside `references`, every
-// reference < primitive_count, bounds finite and not empty, depth <= kMaxTreeDepth and
-// equal to tree.depth. O(nodes + references), no allocation.
+// reference (used by a leaf or not) < primitive_count, bounds finite and not empty,
+// depth <= kMaxTreeDepth and equal to tree.depth. O(nodes + references), no allocation,
+// 360 bytes of stack on a Cortex-M4 (it reads the nodes front to back).
 Status validate_tree(const TreeView& tree);
 
 // Measures the depth of a structurally valid tree (as validate_tree defines it).
@@ -50,6 +51,7 @@ struct TreeStatistics {
 };
 
 // Statistics of a valid tree; the SAH cost uses the builder's cost constants.
+// O(nodes * depth): each node's cell is re-derived from the root, not kept on a stack.
 TreeStatistics tree_statistics(const TreeView& tree, float traversal_cost, float intersection_cost);
 
 }  // namespace kdtrav
