@@ -6,17 +6,17 @@
 # verify/regressions/ as a named case).
 #
 #   fuzz/run_campaign.sh [HARNESS|all] [SECONDS] [WORKERS]
-#   HARNESS: differential | tree | mesh (default all), SECONDS default 60, WORKERS default 2
+#   HARNESS: differential | tree | mesh | image (default all), SECONDS default 60, WORKERS default 2
 #
 # Needs the clang build:  CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DKDTRAV_FUZZ=ON
-#                         ninja -C build-fuzz fuzz_differential fuzz_tree fuzz_mesh
+#                         ninja -C build-fuzz fuzz_differential fuzz_tree fuzz_mesh fuzz_image
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${KDTRAV_FUZZ_BUILD:-$root/build-fuzz}"
 which="${1:-all}"
 seconds="${2:-60}"
 workers="${3:-2}"
-harnesses=(differential tree mesh)
+harnesses=(differential tree mesh image)
 [[ "$which" != all ]] && harnesses=("$which")
 
 for h in "${harnesses[@]}"; do

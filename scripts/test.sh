@@ -15,7 +15,7 @@ scripts/check_library.sh
 # Short fuzz campaign: FUZZ_SECONDS per harness (default 30); any crash, leak,
 # sanitizer report or timeout leaves an artifact and fails the run.
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$jobs" --target fuzz_tree fuzz_mesh fuzz_differential
+cmake --build --preset fuzz -j "$jobs" --target fuzz_tree fuzz_mesh fuzz_differential fuzz_image
 rm -rf build-fuzz/fuzz-artifacts
 fuzz/run_campaign.sh all "${FUZZ_SECONDS:-30}" "$jobs"
 artifacts=$(find build-fuzz/fuzz-artifacts -type f | wc -l)
