@@ -28,7 +28,7 @@ int cmd_info(const std::vector<std::string>& args) {
     const support::BuiltScene& scene = input.scene;
     const TreeSummary tree = summarize(scene, input.config);
     std::ostream& out = text_stream(parsed);
-    out << mesh.name << "\n";
+    out << mesh.name << (input.from_image() ? " (tree image)" : "") << "\n";
     print_tree_summary(out, tree, false);
     out << "\nauxiliary memory per variant (beyond nodes and references)\n";
     print_variant_memory(out, scene);

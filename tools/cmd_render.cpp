@@ -53,7 +53,7 @@ int cmd_render(const std::vector<std::string>& args) {
 
     Table t;
     t.add_row({"triangles", count(scene.triangles.size())});
-    t.add_row({"build time", fixed(scene.build_seconds, 3) + " s wall"});
+    t.add_row({"build time", input.from_image() ? "none (tree image)" : fixed(scene.build_seconds, 3) + " s wall"});
     add_render_rows(t, variant, view, images);
     t.print(text_stream(parsed));
     if (wants_json(parsed)) {
