@@ -51,6 +51,14 @@ if(KDTRAV_FW_HEADER_CHECK)
          CONTENT "#include \"${header}\"  // and nothing else\n")
     list(APPEND header_tus ${CMAKE_BINARY_DIR}/header_check/${tu}.cpp)
   endforeach()
+  # The C API's header, alone in a strict C99 translation unit and in a C++ one.
+  enable_language(C)
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/header_check/kdtrav_h.c CONTENT "#include \"kdtrav/kdtrav.h\"  // and nothing else\n")
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/header_check/kdtrav_h.cpp CONTENT "#include \"kdtrav/kdtrav.h\"  // and nothing else\n")
+  list(APPEND header_tus ${CMAKE_BINARY_DIR}/header_check/kdtrav_h.cpp)
+  add_library(kdtrav_c_header_check OBJECT ${CMAKE_BINARY_DIR}/header_check/kdtrav_h.c)
+  target_link_libraries(kdtrav_c_header_check PRIVATE kdtrav)
+  target_compile_options(kdtrav_c_header_check PRIVATE -std=c99 -Wall -Wextra -Werror -pedantic)
   add_library(kdtrav_header_check OBJECT ${header_tus})
   target_link_libraries(kdtrav_header_check PRIVATE kdtrav)
   target_compile_options(kdtrav_header_check PRIVATE ${KDTRAV_FLAGS})
@@ -64,6 +72,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 
   add_executable(stack_report tools/stack_report.cpp)
   target_compile_options(stack_report PRIVATE -Wall -Wextra -Werror)
+  add_subdirectory(examples/rangefinder)
   return()
 endif()
 
@@ -79,7 +88,7 @@ ExternalProject_Add(kdtrav_fw_host
   CMAKE_ARGS -DCMAKE_CXX_COMPILER=${KDTRAV_HOST_CXX} -DCMAKE_BUILD_TYPE=Release -DKDTRAV_FW_HEADER_CHECK=OFF
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON  # its own ninja decides what is out of date
-  BUILD_BYPRODUCTS ${host_bin}/host_digest ${host_bin}/stack_report)
+  BUILD_BYPRODUCTS ${host_bin}/host_digest ${host_bin}/stack_report ${host_bin}/rangefinder_host)
 
 set(generated ${CMAKE_BINARY_DIR}/generated)
 add_custom_command(
@@ -105,13 +114,14 @@ set(heap_ban)
 foreach(fn malloc _malloc_r calloc _calloc_r realloc _realloc_r free _free_r memalign _memalign_r aligned_alloc)
   list(APPEND heap_ban -Wl,--wrap=${fn})
 endforeach()
+# Images go to the top of the build directory, each with its linker map beside it.
 function(kdtrav_firmware_image name)
-  target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/startup.c)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_options(${name} PRIVATE -T${board_ld} -L${CMAKE_CURRENT_SOURCE_DIR} ${heap_ban}
-                      -Wl,-Map=${CMAKE_BINARY_DIR}/${name}.map)
-  set_target_properties(${name} PROPERTIES SUFFIX .elf
-                        LINK_DEPENDS "${board_ld};${CMAKE_CURRENT_SOURCE_DIR}/sections.ld")
+  set(fw ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  target_sources(${name} PRIVATE ${fw}/startup.c)
+  target_include_directories(${name} PRIVATE ${fw})
+  target_link_options(${name} PRIVATE -T${board_ld} -L${fw} ${heap_ban} -Wl,-Map=${CMAKE_BINARY_DIR}/${name}.map)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                        LINK_DEPENDS "${board_ld};${fw}/sections.ld")
 endfunction()
 
 add_executable(target_test)
@@ -145,6 +155,7 @@ find_program(KDTRAV_SH NAMES sh REQUIRED)
 
 # ---- tests (ctest puts CMAKE_CROSSCOMPILING_EMULATOR in front of target_test) ---------
 enable_testing()
+add_subdirectory(examples/rangefinder)  # the example and its test (after enable_testing)
 add_test(NAME target_test COMMAND target_test)
 set_tests_properties(target_test PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION " passed, 0 failed")
 
@@ -168,6 +179,7 @@ set(firmware_report_command ${KDTRAV_SH} ${CMAKE_CURRENT_SOURCE_DIR}/report.sh
     --ray-cost $<TARGET_FILE:ray_cost> --icount "${icount_command}"
     --json ${CMAKE_BINARY_DIR}/firmware_report.json --tables ${CMAKE_BINARY_DIR}/firmware_tables.md
     --baseline ${CMAKE_CURRENT_SOURCE_DIR}/report_baseline.json
+    --c-api $<TARGET_FILE:rangefinder> --c-api-objects $<TARGET_OBJECTS:rangefinder>
     --objects $<TARGET_OBJECTS:target_test_code> $<TARGET_OBJECTS:kdtrav>)
 add_test(NAME firmware_report
          COMMAND ${firmware_report_command} -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
@@ -176,6 +188,6 @@ add_test(NAME firmware_report
 add_custom_target(firmware_docs
   COMMAND ${firmware_report_command} --docs ${KDTRAV_ROOT}/docs/firmware.md
           -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:target_test>
-  DEPENDS target_test ray_cost
+  DEPENDS target_test ray_cost rangefinder
   COMMAND_EXPAND_LISTS VERBATIM)
 set_tests_properties(firmware_report PROPERTIES TIMEOUT 120)

@@ -3,6 +3,7 @@ add_library(kdtrav STATIC
   src/augmented_nodes.cpp
   src/binned.cpp
   src/build.cpp
+  src/c_api.cpp
   src/clip.cpp
   src/event_sweep.cpp
   src/image.cpp

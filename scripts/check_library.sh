@@ -8,8 +8,9 @@
 #      computed by each compiler, which must agree;
 #   b. the Cortex-M4F cross build of the library and the on-target test image, run under
 #      qemu-system-arm (mps2-an386): build, brute-force agreement and bit-identical
-#      digests against the host, the heap link ban and its proof, code size and stack
-#      tables;
+#      digests against the host, the rangefinder example (an exported image in flash,
+#      traced through the C API) against the host's kdtrav trace, the heap link ban and
+#      its proof, the tables of code size, stack and instructions per ray;
 #   c. the nm heap check on the library archives (ARM and host) and the test object.
 #
 #   scripts/check_library.sh            # build dirs under build-check/ (KDTRAV_CHECK_DIR)
@@ -111,13 +112,13 @@ run_arm() {  # run_arm MCU DIR
   # front of each of its lines; the heap tests' expected link errors stay in the log),
   # then ctest's verdicts.
   local n
-  for t in target_test firmware_report; do
+  for t in target_test rangefinder firmware_report; do
     n=$(sed -n "s/.*Test  *#\([0-9]*\): $t .*/\1/p" "$log" | head -1)
     [ -n "$n" ] && sed -n "s/^$n: //p" "$log" |
       grep -vE '^(Test command|Working Directory|Environment variables|Test timeout|Test Pass Reason|Test Passed|Required regular expression|Test Failed)'
   done
   grep -E 'Test +#' "$log"
-  for t in target_test heap_symbols heap_symbols_catches_probe heap_ban_catches_malloc firmware_report; do
+  for t in target_test rangefinder heap_symbols heap_symbols_catches_probe heap_ban_catches_malloc firmware_report; do
     if grep -qE "Test +#[0-9]+: $t \.+ +Passed" "$log"; then record "ARM $mcu: ctest $t" 0
     else record "ARM $mcu: ctest $t" 1 "see $log"; fi
   done

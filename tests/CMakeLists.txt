@@ -20,6 +20,9 @@ foreach(source ${KDTRAV_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The C API from C99 (tests/c_api/): not a GoogleTest program.
+add_subdirectory(c_api)
+
 # test_builder decides reference completeness exactly with CGAL's EPECK kernel; without
 # CGAL that one check is skipped.
 if(TARGET test_builder)
