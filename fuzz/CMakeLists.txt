@@ -3,23 +3,21 @@
 #   differential  bytes -> scene + rays -> every variant -> every property (exact oracle)
 #   tree          bytes -> TreeView -> validate_tree -> trace every variant (SC, T, BR)
 #   mesh          bytes -> the PLY and OBJ parsers
-#   image         bytes -> open_image -> trace every variant (brute force on built trees)
+#   image         bytes -> open_image -> trace every variant (the oracle's properties)
 # Every compiler builds a replay driver per harness (replay_main.cpp) that ctest runs on
 # the committed corpus fuzz/corpus/<harness>/. With KDTRAV_FUZZ (clang), the real
 # libFuzzer targets are built too, with ASan and UBSan, and the libraries they use are
 # instrumented for coverage (fuzz/run_campaign.sh runs a campaign).
 
-set(KDTRAV_FUZZ_HARNESSES tree mesh image)
+set(KDTRAV_FUZZ_HARNESSES tree mesh)
 if(TARGET kdtrav_verify)
-  list(APPEND KDTRAV_FUZZ_HARNESSES differential)
+  list(APPEND KDTRAV_FUZZ_HARNESSES differential image)
 endif()
 
 function(kdtrav_fuzz_link target harness)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(harness STREQUAL "mesh")
     target_link_libraries(${target} PRIVATE kdtrav_support)
-  elseif(harness STREQUAL "image")
-    target_link_libraries(${target} PRIVATE kdtrav_support kdtrav_testkit)
   else()
     target_link_libraries(${target} PRIVATE kdtrav_verify)
   endif()

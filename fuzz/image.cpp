@@ -6,11 +6,13 @@
 //          writer would, so that mutations reach the structural checks behind the CRCs
 //          (without it almost every mutation stops at a checksum);
 //   bit 1  misalign the copy by 1 + (byte >> 2) % 7 bytes (open_image must refuse it).
-// An accepted image whose tree is the one build() makes from its mesh (the seeds, and
-// mutations of the mesh that leave the tree as built) must give brute force's hits bit
-// for bit with every variant (property D); any other accepted tree is hostile (it may
-// leave triangles unreferenced), and only has to stay in bounds: a miss, or a hit of a
-// triangle of the mesh inside the ray's interval.
+// Every variant is judged by the exact oracle (verify/properties.hpp), as in fuzz_tree: an
+// accepted image whose tree is the one build() makes from its mesh (the seeds, and
+// mutations of the mesh that leave the tree as built) must meet the contract of a built
+// tree, brute force's hits included (D, with its exact exemption); any other accepted
+// tree is hostile (it may leave triangles unreferenced) and must meet what every valid
+// tree promises: cells covering the segment (SC), the step bound (T), malformed rays
+// missing (BR).
 //
 // Input: the mode byte, the image (as long as its header's image size says, or all the
 // rest), then the rays' bytes (fuzz_bytes.hpp; zeros when absent).
@@ -29,6 +31,7 @@
 #include "kdtrav/detail/crc32c.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "kdtrav/registry.hpp"
+#include "properties.hpp"
 #include "scene.hpp"
 #include "testkit/reference.hpp"
 #include "tree_image.hpp"
@@ -76,33 +79,45 @@ bool is_built_tree(const ImageScene& scene) {
            a.bounds.lo == b.bounds.lo && a.bounds.hi == b.bounds.hi;
 }
 
-[[noreturn]] void fail(const char* variant, const char* what, const Ray& r) {
-    std::fprintf(stderr, "%s: %s (ray org %a %a %a dir %a %a %a [%a, %a])\n", variant, what, r.org[0], r.org[1],
-                 r.org[2], r.dir[0], r.dir[1], r.dir[2], r.tmin, r.tmax);
-    std::abort();
+verify::PropertyMask mask_of(std::initializer_list<verify::Property> properties) {
+    verify::PropertyMask mask{0};
+    for (const verify::Property p : properties) mask.bits |= 1u << static_cast<int>(p);
+    return mask;
 }
 
+// Every variant on every ray, judged by the exact oracle (verify/properties.hpp): on a
+// built tree everything a built tree promises (SC, PC, D with its exact exemption, T, AH,
+// BR), on a hostile one what any valid tree promises (SC, T, BR). The variant also
+// traces the image's indexed mesh in place, which must give the soup's bits.
 void trace_all(const ImageScene& scene, fuzz::Bytes& in) {
+    using verify::Property;
     const std::vector<Triangle> soup = support::soup_of(scene.mesh);
-    const bool built = is_built_tree(scene);
+    const verify::PropertyMask mask =
+        is_built_tree(scene)
+            ? mask_of({Property::SC, Property::PC, Property::D, Property::T, Property::AH, Property::BR})
+            : mask_of({Property::SC, Property::T, Property::BR});
+    const verify::TreeContext context(soup, scene.tree);
     std::vector<Ray> rays;
-    for (int i = 0; i < 6; ++i) rays.push_back(in.ray());
+    for (int i = 0; i < 4; ++i) rays.push_back(in.ray());
+    verify::Tally tally;
     for_each_variant([&]<class V>() {
         const support::PreparedVariant<V> prepared(scene.tree);
         if (prepared.status != Status::ok) return;  // a variant may refuse a tree; it must not crash
         for (const Ray& r : rays) {
-            for (const Query q : {Query::closest_hit, Query::any_hit}) {
-                const Hit hit = q == Query::closest_hit ? trace<V>(prepared.data, scene.mesh, r)
-                                                        : trace<V, Query::any_hit>(prepared.data, scene.mesh, r);
-                if (built && q == Query::closest_hit && !testkit::same_hit(hit, testkit::brute_force(soup, r)))
-                    fail(V::name, "differs from brute force on a built tree", r);
-                if (built && q == Query::any_hit && hit.found() != testkit::brute_force(soup, r).found())
-                    fail(V::name, "any-hit differs from brute force on a built tree", r);
-                if (hit.found() && (hit.prim >= soup.size() || !(hit.t >= r.tmin && hit.t <= r.tmax)))
-                    fail(V::name, "a hit outside the mesh or the ray's interval", r);
+            const verify::RayContext ray_context(context, r);
+            const verify::VariantRun run = verify::run_variant<V>(prepared, soup, scene.tree.references.size(), r);
+            verify::check_run(context, ray_context, run, mask, tally);
+            if (!run.closest.aborted && !testkit::same_hit(trace<V>(prepared.data, scene.mesh, r), run.closest.hit)) {
+                std::fprintf(stderr, "%s: the image's indexed mesh traced in place differs from its soup\n", V::name);
+                std::abort();
             }
         }
     });
+    if (!tally.ok()) {
+        std::fprintf(stderr, "contract violation on an accepted image (%zu nodes, %zu triangles)\n%s",
+                     scene.tree.nodes.size(), soup.size(), tally.summary().c_str());
+        std::abort();
+    }
 }
 
 }  // namespace
