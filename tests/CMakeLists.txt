@@ -61,3 +61,8 @@ if(KDTRAV_INSTALL AND NOT KDTRAV_FUZZ)
            COMMAND ${KDTRAV_BASH} ${PROJECT_SOURCE_DIR}/scripts/check_consumers.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(package_consumers PROPERTIES TIMEOUT 600)
 endif()
+
+# test_bounded_work measures node counts on the firmware target scene (firmware/target_cases.hpp).
+if(TARGET test_bounded_work)
+  target_include_directories(test_bounded_work PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+endif()

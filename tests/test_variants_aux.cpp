@@ -652,10 +652,19 @@ TEST(RayParamCompare, CoincidencesAreUnknown) {
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(1.0f)), Comparison::unknown);
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(1, 6)), Comparison::less);
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(kInf)), Comparison::less);
-    // An untrusted direction component (no enclosure): nothing is ordered across axes.
-    const WalkRay tiny(Ray{{0, 0, 0}, {0x1p-120f, 1, 0}});
-    EXPECT_EQ(tiny.compare(tiny.crossing(0, 0x1p-100f), tiny.crossing(1, 0x1p30f)), Comparison::unknown);
-    EXPECT_EQ(tiny.compare(tiny.crossing(0, 0x1p-100f), tiny.crossing(0, 0x1p-99f)), Comparison::less);
+    // Tiny and subnormal direction components have enclosures too (the rescaled
+    // reciprocal, docs/robustness.md section 10): crossings at exact t = 2^20 are ordered
+    // against t = 2^30 and unknown against another crossing at t = 2^20.
+    for (const float d : {0x1p-120f, 0x1p-140f, -0x1p-149f}) {
+        const WalkRay tiny(Ray{{0, 0, 0}, {d, 1, 0}});
+        const float plane = d * 0x1p20f;
+        EXPECT_EQ(tiny.compare(tiny.crossing(0, plane), tiny.crossing(1, 0x1p30f)), Comparison::less) << d;
+        EXPECT_EQ(tiny.compare(tiny.crossing(0, plane), tiny.crossing(1, 0x1p20f)), Comparison::unknown) << d;
+    }
+    // An origin beyond kMaxCoordinate (no enclosure): nothing is ordered across axes.
+    const WalkRay far(Ray{{0x1p110f, 0, 0}, {-1, 1, 0}});
+    EXPECT_EQ(far.compare(far.crossing(0, 0), far.crossing(1, 1)), Comparison::unknown);
+    EXPECT_EQ(far.compare(far.crossing(0, 0), far.crossing(0, 1)), Comparison::greater);
 }
 
 // Whatever order() proves holds in exact arithmetic: against integers on dyadic values

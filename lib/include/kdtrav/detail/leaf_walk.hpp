@@ -188,8 +188,15 @@ constexpr Start segment_start(const WalkRay& ray, const Box& bounds, float tmin,
     return Start::found;
 }
 
+// The hand-over's pending entries: a short stack of three (short-stack-pushdown). A ray
+// handed over lies in a split plane or runs along cell edges, so both sides of many splits
+// are pending; with a single slot (kd-push-down) every one of them costs a restart walk,
+// which on the firmware target scene made such rays enter up to 14 times the mean number of
+// nodes (tests/test_bounded_work.cpp), with three slots fewer than 10 times. 36 bytes.
+using HandOverStack = CircularStack<NodeInterval, 3>;
+
 // The hand-over: the rest of the query from parameter `from` on, on the ray-order engine
-// (kd-push-down, detail/ray_order_engine.hpp), with the hits found so far. The engine
+// (short-stack-pushdown, detail/ray_order_engine.hpp), with the hits found so far. The engine
 // visits every leaf whose conservative interval (the recursive traversal's, from a root
 // interval starting at `from`) is non-empty and starts no later than the best hit, so it
 // covers the segment from any parameter >= from; `from` is always the lower bound of a
@@ -200,8 +207,7 @@ inline void finish_in_ray_order(Context& q, const WalkRay& walk_ray, float from)
     TInterval interval = root_interval(q.tree, walk_ray.pre(), q.ray);
     if (from > interval.lo) interval.lo = from;  // from is never NaN (RayParam bounds)
     if (!(interval.lo <= interval.hi)) return;
-    RayOrderWalk<CircularStack<NodeInterval, 1>, NextSubtree::relocate, RestartFrom::pushdown>::walk(q, walk_ray.pre(),
-                                                                                                     interval);
+    RayOrderWalk<HandOverStack, NextSubtree::pop, RestartFrom::pushdown>::walk(q, walk_ray.pre(), interval);
 }
 
 // A leaf reached by the walk, with its closed cell.

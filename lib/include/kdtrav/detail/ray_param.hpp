@@ -43,23 +43,20 @@ public:
     constexpr const Vec3& dir() const { return dir_; }
     constexpr bool negative(int axis) const { return pre_.dir_negative[axis]; }
 
-    // Whether widen_split_distance(distance_to_plane(axis, plane)) is a proven enclosure:
-    // the axis is trusted (RayPrecomputed: inv_dir not NaN) and |plane| <= kMaxCoordinate,
-    // the range detail/float_bounds.hpp derives its bound for.
-    constexpr bool enclosure_holds(int axis, float plane) const {
-        const float inv = pre_.inv_dir[axis];
-        return inv == inv && abs(plane) <= kMaxCoordinate;
-    }
-
-    // The crossing with x[axis] == plane; requires dir[axis] != 0. Without a proven
-    // enclosure the bounds are (-inf, +inf), and every comparison with another axis is
-    // unknown. A plane through the origin keeps its widened enclosure around t = 0 on
-    // purpose: the ray starts in the closed cells on both sides of it, as the recursive
-    // traversal sees it, so such a start is not decided here (docs/variants/auxiliary.md).
+    // The crossing with x[axis] == plane; requires dir[axis] != 0. Its bounds are
+    // widen_split_distance(distance_to_plane(axis, plane)), a proven enclosure whenever that
+    // distance is a number (every direction component has one, docs/robustness.md section
+    // 10; NaN means an origin beyond kMaxCoordinate) and |plane| <= kMaxCoordinate, the
+    // range detail/float_bounds.hpp derives its bound for. Otherwise the bounds are
+    // (-inf, +inf), and every comparison with another axis is unknown. A plane through the
+    // origin keeps its widened enclosure around t = 0 on purpose: the ray starts in the
+    // closed cells on both sides of it, as the recursive traversal sees it, so such a start
+    // is not decided here (docs/variants/auxiliary.md).
     constexpr RayParam crossing(int axis, float plane) const {
         constexpr float inf = std::numeric_limits<float>::infinity();
         RayParam p{plane, static_cast<std::int8_t>(axis), {-inf, inf}};
-        if (enclosure_holds(axis, plane)) p.bounds = widen_split_distance(pre_.distance_to_plane(axis, plane));
+        const float t = pre_.distance_to_plane(axis, plane);
+        if (t == t && abs(plane) <= kMaxCoordinate) p.bounds = widen_split_distance(t);
         return p;
     }
 

@@ -16,7 +16,9 @@
 //   holding the origin's side (1/+0 = +inf and 1/-0 = -inf keep the sign consistent);
 // - d == 0, origin on the plane (the ray lies in it): t = 0 * inf = NaN; every
 //   comparison with NaN is false, so both children are visited with the whole interval;
-// - an untrusted axis (RayPrecomputed) has inv_dir NaN: both children, whole interval.
+// - an axis that cannot be bounded (an origin beyond kMaxCoordinate, RayPrecomputed) has
+//   NaN split distances: both children, whole interval. Tiny, subnormal and huge direction
+//   components are bounded like any other (RayPrecomputed's rescaled reciprocal).
 #pragma once
 #include <cstdint>
 #include "kdtrav/detail/inline.hpp"

@@ -75,7 +75,7 @@ public:
 // child's interval can only grow, by at most 16 ulps, and segment coverage (SC, docs/contract.md) holds.
 //
 // The argument needs the split distance to be a number. When it is NaN (a ray lying in the
-// plane, an untrusted axis) cross_split leaves both children with the parent's whole
+// plane, an origin beyond kMaxCoordinate) cross_split leaves both children with the parent's whole
 // interval, so the far child's entry is the parent's t0, which the near side's exit does not
 // bound. Such an entry is flagged in bit 31 of the node word (node indices are < 2^30) and
 // restarts from the root entry distance, a lower bound of every t0 of the query. The flag is

@@ -43,8 +43,9 @@
 // decide they are exact (a subset of cross_split's children, with the same intervals: a
 // segment provably left of s has t1 <= t_hi when the near side is left and t0 >= t_lo when it
 // is the far side). So this variant visits a subsequence of recursive-direction's nodes.
-// The boxes do not depend on 1/d, so on an untrusted axis (split distances NaN, where
-// cross_split visits both children) they still decide most nodes exactly.
+// The boxes do not depend on 1/d, so on an axis that cannot be bounded (an origin beyond
+// 2^100: split distances NaN, where cross_split visits both children) they still decide most
+// nodes exactly.
 //
 // Memory per ray: tree.depth + 1 records of 36 bytes (node, two distances, a 24-byte box),
 // plus the entry record. Step bound: nodes.size(), as every stack traversal

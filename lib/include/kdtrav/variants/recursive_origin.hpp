@@ -21,9 +21,10 @@
 //   when the segment starts on the plane) and the child in front always; with dir[a] == +-0
 //   the ray lies in the plane, t = 0 * inf = NaN, and both children get the whole interval.
 // No interval logic is repeated here. The sign test only removes visits that cross_split
-// cannot exclude: on an untrusted axis (|dir[a]| < 2^-100, split distances NaN) it decides
-// exactly where cross_split must visit both children of every split on that axis, and it
-// excludes the child behind an origin when an underflowing split distance lands next to t0.
+// cannot exclude: on an axis that cannot be bounded (an origin beyond 2^100, split distances
+// NaN) it decides exactly where cross_split must visit both children of every split on that
+// axis, and it excludes the child behind an origin when an underflowing split distance lands
+// next to t0.
 // Otherwise the two visit the same nodes in the same order.
 //
 // Memory per ray: tree.depth stack entries of 12 bytes (8 with TwoValueEntries). Step bound:
