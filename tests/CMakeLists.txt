@@ -66,3 +66,13 @@ endif()
 if(TARGET test_bounded_work)
   target_include_directories(test_bounded_work PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 endif()
+if(TARGET test_budget)
+  target_include_directories(test_budget PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+endif()
+# test_self_check calls self_check() from a TU that contracts multiply-adds, as a caller
+# without -ffp-contract=off would (these options come after the library's own).
+if(TARGET test_self_check AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(test_self_check PRIVATE self_check_fma.cpp)
+  set_source_files_properties(self_check_fma.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-mfma")
+  target_compile_definitions(test_self_check PRIVATE KDTRAV_TEST_FMA_TU)
+endif()

@@ -227,6 +227,7 @@ Disagreements find_disagreements(const Case& c, std::size_t max_messages = 8) {
         return d;
     }
     const std::uint64_t step_bound = V::max_steps(prepared.data);
+    const std::uint64_t test_bound = V::max_tests(prepared.data);
     auto report = [&](std::uint64_t& counter, std::size_t i, const std::string& what) {
         ++counter;
         if (d.messages.size() < max_messages)
@@ -260,6 +261,9 @@ Disagreements find_disagreements(const Case& c, std::size_t max_messages = 8) {
             if (s->steps() > step_bound)
                 report(d.bound_violations, i,
                        "took " + std::to_string(s->steps()) + " steps, bound " + std::to_string(step_bound));
+            if (s->primitive_tests > test_bound)
+                report(d.bound_violations, i,
+                       "made " + std::to_string(s->primitive_tests) + " tests, bound " + std::to_string(test_bound));
             if (s->stack_high_water > c.tree.depth)
                 report(d.bound_violations, i,
                        "stack high water " + std::to_string(s->stack_high_water) + " > tree depth " +

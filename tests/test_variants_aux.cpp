@@ -652,8 +652,8 @@ TEST(RayParamCompare, CoincidencesAreUnknown) {
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(1.0f)), Comparison::unknown);
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), ray.crossing(1, 6)), Comparison::less);
     EXPECT_EQ(ray.compare(ray.crossing(0, 3), RayParam::plain(kInf)), Comparison::less);
-    // Tiny and subnormal direction components have enclosures too (the rescaled
-    // reciprocal, docs/robustness.md section 10): crossings at exact t = 2^20 are ordered
+    // Tiny and subnormal direction components have enclosures too (a division,
+    // docs/robustness.md section 10): crossings at exact t = 2^20 are ordered
     // against t = 2^30 and unknown against another crossing at t = 2^20.
     for (const float d : {0x1p-120f, 0x1p-140f, -0x1p-149f}) {
         const WalkRay tiny(Ray{{0, 0, 0}, {d, 1, 0}});

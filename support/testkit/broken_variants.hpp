@@ -243,6 +243,8 @@ struct NudgedSequential {
         return Status::ok;
     }
     static std::uint64_t max_steps(const Data& d) { return (d.tree.nodes.size() + 1) * (d.tree.depth + 1) * 64; }
+    // Every step may be a leaf holding every reference.
+    static std::uint64_t max_tests(const Data& d) { return max_steps(d) * d.tree.references.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
@@ -299,6 +301,8 @@ struct NaiveRopes {
         return Ropes::prepare(tree, aux, out);
     }
     static std::uint64_t max_steps(const Data& d) { return std::uint64_t{kMaxLeaves} * (d.tree.depth + 1); }
+    // Every step may be a leaf holding every reference.
+    static std::uint64_t max_tests(const Data& d) { return max_steps(d) * d.tree.references.size(); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {

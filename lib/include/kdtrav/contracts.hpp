@@ -53,6 +53,8 @@ concept TraversalObserver = requires(O& o, std::uint32_t i, const Node& node, fl
 //   aux_bytes     caller memory prepare() needs for the auxiliary data (0: none);
 //   prepare       builds Data into that memory, or says why not (Status);
 //   max_steps     the documented bound on nodes entered (or primitives tested) per query;
+//   max_tests     the documented bound on primitive tests per query (each reference times
+//                 the number of times the variant may visit its leaf);
 //   trace<Q>      one query, with any leaf intersector and observer.
 template <class V>
 concept Variant = requires(const TreeView& tree, std::span<std::byte> aux, typename V::Data& data,
@@ -62,6 +64,7 @@ concept Variant = requires(const TreeView& tree, std::span<std::byte> aux, typen
     { V::aux_bytes(tree) } -> std::same_as<std::size_t>;
     { V::prepare(tree, aux, data) } -> std::same_as<Status>;
     { V::max_steps(prepared) } -> std::same_as<std::uint64_t>;
+    { V::max_tests(prepared) } -> std::same_as<std::uint64_t>;
     { V::template trace<Query::closest_hit>(prepared, ray, intersector, observer) } -> std::same_as<Hit>;
     { V::template trace<Query::any_hit>(prepared, ray, intersector, observer) } -> std::same_as<Hit>;
 };

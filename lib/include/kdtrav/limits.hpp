@@ -14,9 +14,9 @@ inline constexpr float kMaxCoordinate = 0x1p100f;
 
 // The fast range of direction components, 2^-100 <= |d| <= 2^100: there 1/d is a normal
 // float with relative error <= u, and split distances are (plane - org) * (1/d). Smaller
-// nonzero (down to subnormal) and larger components are bounded just as well, through a
-// reciprocal rescaled by 2^+-64 (RayPrecomputed, docs/robustness.md section 10): they cost
-// a few more operations per split, never culling.
+// nonzero (down to subnormal) and larger components are bounded just as well, by a
+// division per split distance (RayPrecomputed, docs/robustness.md section 10): they cost
+// time, never culling.
 inline constexpr float kMinTrustedDirection = 0x1p-100f;
 inline constexpr float kMaxTrustedDirection = 0x1p100f;
 

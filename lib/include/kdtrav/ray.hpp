@@ -42,46 +42,40 @@ constexpr Status check_ray(const Ray& r) { return is_well_formed(r) ? Status::ok
 // - the fast one, (plane - org[a]) * inv_dir[a], when 1/dir[a] is a normal float with
 //   relative error <= u: a component in [kMinTrustedDirection, kMaxTrustedDirection], and
 //   +-0, whose reciprocal +-inf keeps the ray on its origin's side;
-// - the rescaled one, ((plane - org[a]) * inv_scaled[a]) * rescale[a], for any other
-//   nonzero component: inv_scaled = 1/(dir * 2^k) is a normal float, and rescale = 2^k
-//   is exact or overflows, so the bound is the fast formula's. inv_dir is NaN there, so
-//   the fast formula yields NaN and distance_to_plane() takes the rescaled one instead:
-//   the common case pays one test of a NaN that widen_split_distance() makes anyway.
+// - the division (plane - org[a]) / dir[a] for any other nonzero component (tiny,
+//   subnormal, huge): two roundings instead of three. inv_dir is NaN there, so the fast
+//   formula yields NaN and distance_to_plane() divides instead: the common case pays one
+//   test of a NaN, which widen_split_distance() makes anyway.
 // An origin coordinate beyond kMaxCoordinate makes both NaN: that axis cannot be bounded,
 // and a NaN split distance makes every variant visit both children with the unclipped
 // interval, which is slow but never misses.
 struct RayPrecomputed {
     Vec3 org;
     Vec3 inv_dir;
-    Vec3 inv_scaled;       // 1/(dir * rescale); inv_dir where the fast formula applies
-    Vec3 rescale;          // 2^k (1 where the fast formula applies)
+    Vec3 divisor;          // dir, for the division; NaN where the origin is out of range
     bool dir_negative[3];  // sign bit of dir, so -0 counts as negative
 
-    explicit constexpr RayPrecomputed(const Ray& r) : org(r.org), inv_dir(), inv_scaled(), rescale(), dir_negative{} {
+    explicit constexpr RayPrecomputed(const Ray& r) : org(r.org), inv_dir(), divisor(), dir_negative{} {
         constexpr float nan = std::numeric_limits<float>::quiet_NaN();
         for (int a = 0; a < 3; ++a) {
             const float d = r.dir[a];
             const float mag = abs(d);
             const bool fast = d == 0.0f || (mag >= kMinTrustedDirection && mag <= kMaxTrustedDirection);
-            // Outside the fast range, 2^64 brings |d| back into [2^-85, 2^64] (scaling by
-            // a power of two is exact there), so that 1/(d * 2^k) is normal.
-            const float k = fast ? 1.0f : (mag < kMinTrustedDirection ? 0x1p64f : 0x1p-64f);
             const bool origin_ok = abs(r.org[a]) <= kMaxCoordinate;
             inv_dir[a] = fast && origin_ok ? 1.0f / d : nan;
-            inv_scaled[a] = origin_ok ? 1.0f / (d * k) : nan;
-            rescale[a] = k;
+            divisor[a] = origin_ok ? d : nan;
             dir_negative[a] = std::bit_cast<std::uint32_t>(d) >> 31;
         }
     }
 
     // Computed distance to the plane x[axis] == plane; see widen_split_distance(). NaN
-    // only for a ray lying in the plane (dir 0, origin on it) or an unbounded axis.
+    // only for a ray lying in the plane (dir 0, origin on it: 0 / 0) or an unbounded axis.
     KDTRAV_INLINE constexpr float distance_to_plane(int axis, float plane) const {
         const float x = plane - org[axis];
         const float t = x * inv_dir[axis];
         if (t == t) [[likely]]
             return t;
-        return x * inv_scaled[axis] * rescale[axis];
+        return x / divisor[axis];
     }
 };
 

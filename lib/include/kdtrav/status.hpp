@@ -23,6 +23,7 @@ enum class Status : std::uint8_t {
     image_bad_version,     // a format version this library does not read
     image_corrupt,         // a checksum does not match
     image_bad_layout,      // a size, offset, count or flag outside what the format allows
+    unsafe_float_mode,     // self_check(): the caller's floating point breaks determinism
 };
 
 // A short, stable, human-readable name for a status (no allocation, no I/O).
@@ -43,6 +44,7 @@ constexpr const char* status_name(Status s) {
         case Status::image_bad_version: return "unsupported image version";
         case Status::image_corrupt: return "image corrupt (checksum mismatch)";
         case Status::image_bad_layout: return "image layout invalid";
+        case Status::unsafe_float_mode: return "unsafe floating-point mode (see float_mode_faults)";
     }
     return "unknown status";
 }

@@ -13,11 +13,17 @@
 //
 // A variant with auxiliary data is prepared first, into caller memory of
 // aux_bytes<V>(tree) bytes: auto prepared = kdtrav::prepare<V>(tree, memory).
+//
+// Every form also takes a Budget (budget.hpp, docs/bounded_queries.md) after the ray and
+// then answers a BoundedHit, whose status says whether the hit is final:
+//
+//   kdtrav::trace(tree, mesh, ray, kdtrav::Budget{.steps = 200, .tests = 64})
 #pragma once
 #include <cstddef>
 #include <span>
 #include <type_traits>
 
+#include "kdtrav/budget.hpp"
 #include "kdtrav/contracts.hpp"
 #include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/variants/recursive_direction.hpp"
@@ -79,6 +85,23 @@ Hit trace(const TreeView& tree, const S& scene, const Ray& ray, O&& observer = {
     return trace<DefaultVariant, Q>(p.data, scene, ray, observer);
 }
 
+// A query of at most budget.tests primitive tests and about budget.steps steps
+// (budget.hpp): status ok and the unbounded answer, bit for bit, or budget_exhausted and
+// the best hit found so far. Any observer sees the events of the work done.
+template <Variant V, Query Q = Query::closest_hit, Scene S, TraversalObserver O = NullObserver>
+BoundedHit trace(const typename V::Data& data, const S& scene, const Ray& ray, Budget budget, O&& observer = {}) {
+    detail::BudgetMeter<std::remove_reference_t<O>> meter(observer, budget);
+    const Hit hit = trace<V, Q>(data, scene, ray, meter);
+    return {meter.exhausted() ? Status::budget_exhausted : Status::ok, hit};
+}
+
+template <Query Q = Query::closest_hit, Scene S, TraversalObserver O = NullObserver>
+BoundedHit trace(const TreeView& tree, const S& scene, const Ray& ray, Budget budget, O&& observer = {}) {
+    const Prepared<DefaultVariant> p = prepare<DefaultVariant>(tree);
+    if (!p.ok()) return {Status::ok, detail::initial_hit(ray)};
+    return trace<DefaultVariant, Q>(p.data, scene, ray, budget, observer);
+}
+
 // Whether anything lies on the segment [tmin, tmax] of the ray (an any-hit query).
 template <Variant V, Scene S, TraversalObserver O = NullObserver>
 bool occluded(const typename V::Data& data, const S& scene, const Ray& ray, O&& observer = {}) {
@@ -88,6 +111,18 @@ bool occluded(const typename V::Data& data, const S& scene, const Ray& ray, O&& 
 template <Scene S, TraversalObserver O = NullObserver>
 bool occluded(const TreeView& tree, const S& scene, const Ray& ray, O&& observer = {}) {
     return trace<Query::any_hit>(tree, scene, ray, observer).found();
+}
+
+// A bounded any-hit query: a found hit is final (status ok); budget_exhausted means
+// nothing was found within the budget, which does not mean nothing is there.
+template <Variant V, Scene S, TraversalObserver O = NullObserver>
+BoundedHit occluded(const typename V::Data& data, const S& scene, const Ray& ray, Budget budget, O&& observer = {}) {
+    return trace<V, Query::any_hit>(data, scene, ray, budget, observer);
+}
+
+template <Scene S, TraversalObserver O = NullObserver>
+BoundedHit occluded(const TreeView& tree, const S& scene, const Ray& ray, Budget budget, O&& observer = {}) {
+    return trace<Query::any_hit>(tree, scene, ray, budget, observer);
 }
 
 }  // namespace kdtrav

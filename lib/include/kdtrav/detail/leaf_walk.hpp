@@ -273,4 +273,9 @@ constexpr int face_slot(int axis, bool hi_face) { return 2 * axis + (hi_face ? 1
 // The step bound of the hand-over (detail/ray_order_engine.hpp), which a query runs at most once.
 constexpr std::uint64_t hand_over_max_steps(const TreeView& tree) { return restart_family_max_steps(tree); }
 
+// The test bound of every auxiliary-data variant: the walk visits each leaf at most once
+// (PROGRESS above), and the hand-over, which runs at most once, visits each leaf at most
+// once more, so each reference is tested at most twice.
+constexpr std::uint64_t leaf_walk_max_tests(const TreeView& tree) { return 2 * std::uint64_t{tree.references.size()}; }
+
 }  // namespace kdtrav::detail

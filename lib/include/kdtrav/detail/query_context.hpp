@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 
+#include "kdtrav/budget.hpp"
 #include "kdtrav/detail/inline.hpp"
 #include "kdtrav/detail/split_crossing.hpp"
 #include "kdtrav/hit.hpp"
@@ -40,25 +41,46 @@ struct QueryContext {
     Observer& observer;
     Hit best;
 
+    // A bounded query's observer is its BudgetMeter (budget.hpp); every other query
+    // compiles the budget checks below away.
+    static constexpr bool kBounded = is_budget_meter<Observer>;
+
     // Hands every primitive of leaf `index` to the intersector; [t0, t1] is the leaf's
-    // interval, for the observer. An any-hit query stops at the first hit.
+    // interval, for the observer. An any-hit query stops at the first hit, a bounded one
+    // when the budget does not cover the leaf or the next test.
     KDTRAV_INLINE void visit_leaf(std::uint32_t index, const Node& leaf, float t0, float t1) {
         observer.leaf(index, leaf, t0, t1);
+        if constexpr (kBounded)
+            if (!observer.leaf_allowed()) return;
         const std::uint32_t* refs = tree.references.data() + leaf.first_reference();
         const std::uint32_t count = leaf.reference_count();
         // Read once: the test writes `best`, and through the reference the compiler could
         // not assume that leaves ray.tmin unchanged, so it would reload it per primitive.
         const float tmin = ray.tmin;
         for (std::uint32_t i = 0; i < count; ++i) {
-            observer.primitive_test(refs[i]);
-            test(refs[i], tmin, best);
+            if (!test_primitive(refs[i], tmin)) return;
             if constexpr (Q == Query::any_hit)
                 if (best.found()) return;
         }
     }
 
-    // Whether the query is finished after a leaf: an any-hit query as soon as it has a hit.
-    constexpr bool done() const { return Q == Query::any_hit && best.found(); }
+    // Hands one primitive to the intersector on [tmin, best.t]; false when a bounded
+    // query's budget has no test left (the primitive is then not tested).
+    KDTRAV_INLINE bool test_primitive(std::uint32_t prim, float tmin) {
+        if constexpr (kBounded)
+            if (!observer.take_test()) return false;
+        observer.primitive_test(prim);
+        test(prim, tmin, best);
+        return true;
+    }
+
+    // Whether the query is finished after a leaf: an any-hit query as soon as it has a
+    // hit, a bounded one when its budget ran out.
+    constexpr bool done() const {
+        if constexpr (kBounded)
+            if (observer.exhausted()) return true;
+        return Q == Query::any_hit && best.found();
+    }
 };
 
 template <Query Q, class Intersector, class Observer>

@@ -226,6 +226,10 @@ struct RayOrderVariant {
             return restart_family_max_steps(d.tree);
     }
 
+    // Leaves are entered only at the end of descents, at their ray-order position, which
+    // only increases (STEPS above): each at most once, so each reference is tested once.
+    static std::uint64_t max_tests(const Data& d) { return d.tree.references.size(); }
+
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
         return run_query<Q, RayOrderWalk<Pending, kNext, kFrom>>(d.tree, ray, intersector, observer);

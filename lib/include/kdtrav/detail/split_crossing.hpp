@@ -18,7 +18,7 @@
 //   comparison with NaN is false, so both children are visited with the whole interval;
 // - an axis that cannot be bounded (an origin beyond kMaxCoordinate, RayPrecomputed) has
 //   NaN split distances: both children, whole interval. Tiny, subnormal and huge direction
-//   components are bounded like any other (RayPrecomputed's rescaled reciprocal).
+//   components are bounded like any other (RayPrecomputed divides for them).
 #pragma once
 #include <cstdint>
 #include "kdtrav/detail/inline.hpp"

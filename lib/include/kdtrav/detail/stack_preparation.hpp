@@ -30,6 +30,9 @@ struct StackPreparation {
         return Status::ok;
     }
     static std::uint64_t max_steps(const Data& d) { return d.tree.nodes.size(); }
+    // Each leaf is entered at most once (detail/stack_traversal.hpp), so each reference is
+    // tested at most once.
+    static std::uint64_t max_tests(const Data& d) { return d.tree.references.size(); }
 };
 
 }  // namespace kdtrav::detail

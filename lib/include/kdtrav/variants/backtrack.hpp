@@ -87,6 +87,7 @@ struct BoxBacktrackT {
         return 2 * (d.tree.nodes.size() - leaves) + leaves + (K - 1) * (leaves + 1) +
                detail::hand_over_max_steps(d.tree);
     }
+    static std::uint64_t max_tests(const Data& d) { return detail::leaf_walk_max_tests(d.tree); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {

@@ -24,17 +24,15 @@ struct BruteForce {
     }
     // Step bound: one primitive test per primitive.
     static std::uint64_t max_steps(const Data& d) { return d.primitive_count; }
+    static std::uint64_t max_tests(const Data& d) { return d.primitive_count; }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
         const TreeView no_tree;
         auto q = detail::make_query<Q>(no_tree, ray, intersector, observer);
         if (!is_well_formed(ray)) return q.best;
-        for (std::uint32_t prim = 0; prim < d.primitive_count; ++prim) {
-            observer.primitive_test(prim);
-            q.test(prim, ray.tmin, q.best);
-            if (q.done()) break;
-        }
+        for (std::uint32_t prim = 0; prim < d.primitive_count; ++prim)
+            if (!q.test_primitive(prim, ray.tmin) || q.done()) break;
         return q.best;
     }
 };

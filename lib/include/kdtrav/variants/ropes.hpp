@@ -77,6 +77,7 @@ struct Ropes {
         return s;
     }
     static std::uint64_t max_steps(const Data& d) { return detail::neighbor_link_max_steps(d.tree); }
+    static std::uint64_t max_tests(const Data& d) { return detail::leaf_walk_max_tests(d.tree); }
 
     template <Query Q, class Intersector, class Observer>
     static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
