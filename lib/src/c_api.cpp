@@ -33,16 +33,17 @@ KDTRAV_SAME_STATUS(KDTRAV_IMAGE_FOREIGN_ENDIAN, image_foreign_endian)
 KDTRAV_SAME_STATUS(KDTRAV_IMAGE_BAD_VERSION, image_bad_version)
 KDTRAV_SAME_STATUS(KDTRAV_IMAGE_CORRUPT, image_corrupt)
 KDTRAV_SAME_STATUS(KDTRAV_IMAGE_BAD_LAYOUT, image_bad_layout)
+KDTRAV_SAME_STATUS(KDTRAV_UNSAFE_FLOAT_MODE, unsafe_float_mode)
 #undef KDTRAV_SAME_STATUS
 
 constexpr bool same_string(const char* a, const char* b) {
     while (*a != '\0' && *a == *b) ++a, ++b;
     return *a == *b;
 }
-// A Status added after image_bad_layout has a name; then kdtrav.h needs its value too.
-static_assert(same_string(status_name(static_cast<Status>(KDTRAV_IMAGE_BAD_LAYOUT + 1)), "unknown status"),
+// A Status added after unsafe_float_mode has a name; then kdtrav.h needs its value too.
+static_assert(same_string(status_name(static_cast<Status>(KDTRAV_UNSAFE_FLOAT_MODE + 1)), "unknown status"),
               "kdtrav::Status has a value kdtrav.h does not mirror");
-static_assert(KDTRAV_INVALID_ARGUMENT > KDTRAV_IMAGE_BAD_LAYOUT + 16, "room for Status to grow below it");
+static_assert(KDTRAV_INVALID_ARGUMENT > KDTRAV_UNSAFE_FLOAT_MODE + 16, "room for Status to grow below it");
 
 // ---- the value types are the C++ ones, byte for byte ---------------------------------------
 static_assert(sizeof(kdtrav_ray) == sizeof(Ray) && alignof(kdtrav_ray) == alignof(Ray));

@@ -24,7 +24,7 @@
 extern "C" {
 #endif
 
-/* Values 0 to KDTRAV_IMAGE_BAD_LAYOUT equal kdtrav::Status (status.hpp; c_api.cpp checks
+/* Values 0 to KDTRAV_UNSAFE_FLOAT_MODE equal kdtrav::Status (status.hpp; c_api.cpp checks
  * it at compile time). KDTRAV_INVALID_ARGUMENT is the C API's own. */
 typedef enum kdtrav_status {
     KDTRAV_OK = 0,
@@ -42,6 +42,7 @@ typedef enum kdtrav_status {
     KDTRAV_IMAGE_BAD_VERSION = 12,
     KDTRAV_IMAGE_CORRUPT = 13,     /* a checksum does not match */
     KDTRAV_IMAGE_BAD_LAYOUT = 14,  /* a size, offset, count or flag the format does not allow */
+    KDTRAV_UNSAFE_FLOAT_MODE = 15, /* kdtrav::self_check(): floating point breaks determinism */
     KDTRAV_INVALID_ARGUMENT = 64   /* a NULL pointer, or a scene that was not opened */
 } kdtrav_status;
 
