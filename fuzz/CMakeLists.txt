@@ -9,9 +9,10 @@
 # libFuzzer targets are built too, with ASan and UBSan, and the libraries they use are
 # instrumented for coverage (fuzz/run_campaign.sh runs a campaign).
 
-set(KDTRAV_FUZZ_HARNESSES tree mesh)
+# tree, differential and image judge with the exact oracle (kdtrav_verify), so they need it.
+set(KDTRAV_FUZZ_HARNESSES mesh)
 if(TARGET kdtrav_verify)
-  list(APPEND KDTRAV_FUZZ_HARNESSES differential image)
+  list(APPEND KDTRAV_FUZZ_HARNESSES tree differential image)
 endif()
 
 function(kdtrav_fuzz_link target harness)
