@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The C API (kdtrav/kdtrav.h) over the C++ one: open_image() into the caller's
-// kdtrav_scene, trace() with DefaultVariant.
+// kdtrav_scene, trace() with DefaultVariant, bounded by a Budget when one is given.
 // Nothing here allocates or throws (the library is built with -fno-exceptions), and
 // every C type is checked against its C++ counterpart at compile time.
 #include "kdtrav/kdtrav.h"
@@ -9,7 +9,9 @@
 #include <cstring>
 #include <new>
 
+#include "kdtrav/budget.hpp"
 #include "kdtrav/image.hpp"
+#include "kdtrav/self_check.hpp"
 #include "kdtrav/trace.hpp"
 #include "kdtrav/version.hpp"
 
@@ -40,10 +42,11 @@ constexpr bool same_string(const char* a, const char* b) {
     while (*a != '\0' && *a == *b) ++a, ++b;
     return *a == *b;
 }
-// A Status added after unsafe_float_mode has a name; then kdtrav.h needs its value too.
-static_assert(same_string(status_name(static_cast<Status>(KDTRAV_UNSAFE_FLOAT_MODE + 1)), "unknown status"),
+// A Status added after the last one mirrored has a name; then kdtrav.h needs its value too.
+constexpr int kLastMirrored = KDTRAV_UNSAFE_FLOAT_MODE;
+static_assert(same_string(status_name(static_cast<Status>(kLastMirrored + 1)), "unknown status"),
               "kdtrav::Status has a value kdtrav.h does not mirror");
-static_assert(KDTRAV_INVALID_ARGUMENT > KDTRAV_UNSAFE_FLOAT_MODE + 16, "room for Status to grow below it");
+static_assert(KDTRAV_INVALID_ARGUMENT > kLastMirrored + 16, "room for Status to grow below it");
 
 // ---- the value types are the C++ ones, byte for byte ---------------------------------------
 static_assert(sizeof(kdtrav_ray) == sizeof(Ray) && alignof(kdtrav_ray) == alignof(Ray));
@@ -78,15 +81,19 @@ kdtrav_hit to_c(const Hit& h) { return std::bit_cast<kdtrav_hit>(h); }
 template <Query Q>
 kdtrav_status query(const kdtrav_scene* scene, const kdtrav_ray* ray, const kdtrav_budget* budget, kdtrav_hit* hit) {
     const SceneState* state = opened(scene);
-    // Budgets wait for the library's bounded queries (kdtrav.h).
-    if (state == nullptr || ray == nullptr || hit == nullptr || budget != nullptr) return KDTRAV_INVALID_ARGUMENT;
+    if (state == nullptr || ray == nullptr || hit == nullptr) return KDTRAV_INVALID_ARGUMENT;
     const Ray r = to_ray(*ray);
     if (check_ray(r) != Status::ok) {
         *hit = to_c(detail::initial_hit(r));
         return KDTRAV_INVALID_RAY;
     }
-    *hit = to_c(trace<Q>(state->tree, state->mesh, r));
-    return KDTRAV_OK;
+    if (budget == nullptr) {
+        *hit = to_c(trace<Q>(state->tree, state->mesh, r));
+        return KDTRAV_OK;
+    }
+    const BoundedHit b = trace<Q>(state->tree, state->mesh, r, Budget{budget->steps, budget->tests});
+    *hit = to_c(b.hit);
+    return static_cast<kdtrav_status>(b.status);
 }
 
 }  // namespace
@@ -97,9 +104,11 @@ extern "C" {
 const char* kdtrav_status_string(kdtrav_status status) {
     if (status == KDTRAV_INVALID_ARGUMENT) return "invalid argument (NULL pointer or scene not opened)";
     const int value = static_cast<int>(status);
-    if (value < KDTRAV_OK || value > KDTRAV_IMAGE_BAD_LAYOUT) return "unknown status";
+    if (value < KDTRAV_OK || value > kdtrav::kLastMirrored) return "unknown status";
     return kdtrav::status_name(static_cast<kdtrav::Status>(value));
 }
+
+kdtrav_status kdtrav_self_check(void) { return static_cast<kdtrav_status>(kdtrav::self_check()); }
 
 int kdtrav_version(void) { return KDTRAV_VERSION; }
 const char* kdtrav_version_string(void) { return kdtrav::version_string(); }

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* The C API from C99 (ctest: c_api): an image written by the C++ fixture is opened into
  * caller storage, traced ray by ray and compared bit for bit with the C++ API; bad images,
- * NULL pointers, unopened scenes and malformed rays get their statuses.
+ * NULL pointers, unopened scenes, malformed rays and exhausted budgets get their statuses.
  * Compiled with -std=c99 -Wall -Wextra -Werror -pedantic. Exit status: failed checks. */
 #include <math.h>
 #include <stdio.h>
@@ -143,12 +143,28 @@ static void test_bad_rays(const kdtrav_scene* scene) {
     }
 }
 
-/* Budgets are refused until the library's bounded queries land (kdtrav.h). */
-static void test_budget(const kdtrav_scene* scene) {
-    const kdtrav_budget ample = {1000000u, 1000000u};
-    kdtrav_hit hit;
-    CHECK_STATUS(kdtrav_closest_hit(scene, &g_rays[0], &ample, &hit), KDTRAV_INVALID_ARGUMENT);
-    CHECK_STATUS(kdtrav_any_hit(scene, &g_rays[0], &ample, &hit), KDTRAV_INVALID_ARGUMENT);
+/* A budget too small for a ray's query says so; a budget large enough changes nothing. */
+static void test_budget(const kdtrav_scene* scene, size_t rays) {
+    const kdtrav_budget none = {0, 0}, no_tests = {1000000u, 0}, ample = {1000000u, 1000000u};
+    size_t i, exhausted = 0;
+    for (i = 0; i < rays; ++i) {
+        kdtrav_hit unbounded, bounded;
+        if (kdtrav_closest_hit(scene, &g_rays[i], NULL, &unbounded) != KDTRAV_OK) continue;
+        CHECK_STATUS(kdtrav_closest_hit(scene, &g_rays[i], &ample, &bounded), KDTRAV_OK);
+        CHECK(same_hit(&bounded, &unbounded));
+        CHECK_STATUS(kdtrav_any_hit(scene, &g_rays[i], &ample, &bounded), KDTRAV_OK);
+        if (unbounded.prim == KDTRAV_NO_HIT) continue;
+        /* A hit needs at least one node and one triangle test: without them nothing is
+         * found, and the status, not a miss, says so. */
+        CHECK_STATUS(kdtrav_closest_hit(scene, &g_rays[i], &none, &bounded), KDTRAV_BUDGET_EXHAUSTED);
+        CHECK(bounded.prim == KDTRAV_NO_HIT);
+        CHECK_STATUS(kdtrav_closest_hit(scene, &g_rays[i], &no_tests, &bounded), KDTRAV_BUDGET_EXHAUSTED);
+        CHECK(bounded.prim == KDTRAV_NO_HIT);
+        CHECK_STATUS(kdtrav_any_hit(scene, &g_rays[i], &no_tests, &bounded), KDTRAV_BUDGET_EXHAUSTED);
+        ++exhausted;
+    }
+    CHECK(exhausted > 0);
+    printf("budget: %u hitting rays refused a final answer without the work it needs\n", (unsigned)exhausted);
 }
 
 int main(void) {
@@ -173,7 +189,7 @@ int main(void) {
     test_matches_cpp(&scene, size, rays);
     test_null_arguments(&scene);
     test_bad_rays(&scene);
-    test_budget(&scene);
+    test_budget(&scene, rays);
     test_bad_images(size);
 
     /* A refused open closes a scene that was open. */

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* A rangefinder firmware for mps2-an386 (docs/firmware.md, "The rangefinder example"),
  * in C through kdtrav's C API. The scene image lies in flash, as `kdtrav export
- * --c-source` wrote it; at boot the firmware checks the image (kdtrav_scene_open
- * verifies every checksum and the tree), then casts one
+ * --c-source` wrote it; at boot the firmware checks the library's build (self check)
+ * and the image (kdtrav_scene_open verifies every checksum and the tree), then casts one
  * LiDAR scan (scan.h) and prints by semihosting the ranges' digest and the instructions
  * the scan took (under QEMU -icount). Exit status: 0 when the digest equals the host's
  * `kdtrav trace` of the same rays (rangefinder_expected.h, written at build time). */
@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
     out("rangefinder: kdtrav ");
     out(kdtrav_version_string());
     out("\n");
+    st = kdtrav_self_check();
+    if (st != KDTRAV_OK) return fail("self check", st);
     st = kdtrav_scene_open(&g_scene, rf_scene_image, rf_scene_image_size, 0);
     if (st != KDTRAV_OK) return fail("scene image", st);
     kdtrav_scene_get_info(&g_scene, &info);

@@ -42,7 +42,7 @@ typedef enum kdtrav_status {
     KDTRAV_IMAGE_BAD_VERSION = 12,
     KDTRAV_IMAGE_CORRUPT = 13,     /* a checksum does not match */
     KDTRAV_IMAGE_BAD_LAYOUT = 14,  /* a size, offset, count or flag the format does not allow */
-    KDTRAV_UNSAFE_FLOAT_MODE = 15, /* kdtrav::self_check(): floating point breaks determinism */
+    KDTRAV_UNSAFE_FLOAT_MODE = 15, /* kdtrav_self_check(): FMA, flush to zero, excess precision or rounding */
     KDTRAV_INVALID_ARGUMENT = 64   /* a NULL pointer, or a scene that was not opened */
 } kdtrav_status;
 
@@ -53,6 +53,11 @@ const char* kdtrav_status_string(kdtrav_status status);
 /* The library's version: major * 10000 + minor * 100 + patch, and as "major.minor.patch". */
 int kdtrav_version(void);
 const char* kdtrav_version_string(void);
+
+/* kdtrav::self_check() (self_check.hpp) as compiled into the C API, which is where a C
+ * program's traversal code is compiled: KDTRAV_OK when that code's arithmetic is what the
+ * bit-identical results rely on (no contracted multiply-adds, ...). Run it at boot. */
+kdtrav_status kdtrav_self_check(void);
 
 /* The query segment is {org + t * dir : tmin <= t <= tmax}; tmax may be INFINITY. The
  * layout is the ray file's record (docs/format.md). */
@@ -74,9 +79,7 @@ typedef struct kdtrav_hit {
     uint32_t prim;
 } kdtrav_hit;
 
-/* At most `steps` traversal steps (nodes entered) and `tests` triangle tests per query.
- * Until the library's bounded queries land (issue 9, item 4), a query given a budget is
- * refused with KDTRAV_INVALID_ARGUMENT; pass NULL. */
+/* At most `steps` traversal steps (nodes entered) and `tests` triangle tests per query. */
 typedef struct kdtrav_budget {
     uint32_t steps;
     uint32_t tests;
