@@ -266,6 +266,44 @@ int orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     return s > 0 ? 1 : (s < 0 ? -1 : 0);
 }
 
+namespace {
+Rational triple(const RVec& o, const RVec& d, Vec3 a, Vec3 b) {
+    return dot(d, cross(sub(rvec(a), o), sub(rvec(b), o)));
+}
+int sign(const Rational& q) { return q > 0 ? 1 : (q < 0 ? -1 : 0); }
+}  // namespace
+
+int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b) { return sign(triple(rvec(o), rvec(d), a, b)); }
+
+// The crossing point is P = (w0·v0 + w1·v1 + w2·v2) / (w0 + w1 + w2) (the w are its
+// scaled barycentrics), and t = (P − o)_k / d_k on any axis with d_k != 0.
+std::optional<Rational> line_crossing(Vec3 o, Vec3 d, const Triangle& tri) {
+    const RVec ro = rvec(o), rd = rvec(d);
+    const Rational w[3] = {triple(ro, rd, tri.v1, tri.v2), triple(ro, rd, tri.v2, tri.v0),
+                           triple(ro, rd, tri.v0, tri.v1)};
+    bool positive = false, negative = false;
+    for (const Rational& x : w) {
+        positive |= x > 0;
+        negative |= x < 0;
+    }
+    if (positive == negative) return std::nullopt;  // mixed signs, or all zero
+    int k = 0;
+    while (rd[k] == 0) ++k;
+    const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    Rational num = 0;
+    for (int i = 0; i < 3; ++i) num += w[i] * (exact(v[i][k]) - ro[k]);
+    return num / ((w[0] + w[1] + w[2]) * rd[k]);
+}
+
+bool line_crosses_cgal(Vec3 o, Vec3 d, const Triangle& tri) {
+    const P3 a = point(tri.v0), b = point(tri.v1), c = point(tri.v2);
+    if (CGAL::collinear(a, b, c)) return false;
+    const P3 p = point(o), q = p + vector(d);
+    if (CGAL::orientation(a, b, c, p) == CGAL::COPLANAR && CGAL::orientation(a, b, c, q) == CGAL::COPLANAR)
+        return false;
+    return CGAL::do_intersect(K::Line_3(p, q), T3(a, b, c));
+}
+
 bool degenerate(const Triangle& tri) { return CGAL::collinear(point(tri.v0), point(tri.v1), point(tri.v2)); }
 
 std::string to_string(const Rational& q) {

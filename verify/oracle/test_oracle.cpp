@@ -214,5 +214,45 @@ TEST(Oracle, SegmentTriangleAgreesWithPlaneFormula) {
     EXPECT_GT(hits, 500);
 }
 
+// The triangle test's exact predicate (edge_side, line_crossing) against CGAL's
+// line/triangle intersection, on grid inputs (many rays through vertices, along edges,
+// in planes, with zero components) and on random floats of widely spread magnitudes,
+// where the line crosses; the crossing parameter against CGAL's segment contact.
+TEST(Oracle, LineCrossingAgreesWithCgal) {
+    std::mt19937 g(3);
+    int crossings = 0, coplanar_touching = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const bool grid = i % 2 == 0;
+        const auto vec = [&](int range) {
+            if (grid) return grid_vec(g, range);
+            const auto f = [&] {
+                return std::ldexp(std::uniform_real_distribution<float>(-1, 1)(g),
+                                  std::uniform_int_distribution<int>(-60, 60)(g));
+            };
+            return Vec3{f(), f(), f()};
+        };
+        const Triangle t{vec(2), vec(2), vec(2)};
+        const Vec3 o = vec(3), d = vec(2);
+        if (d == Vec3{}) continue;
+        const auto crossing = line_crossing(o, d, t);
+        ASSERT_EQ(crossing.has_value(), line_crosses_cgal(o, d, t)) << "case " << i;
+        EXPECT_EQ(edge_side(o, d, t.v0, t.v1), -edge_side(o, d, t.v1, t.v0));
+        if (!crossing) {
+            // A line in the plane that touches the triangle is no crossing (all sides 0).
+            coplanar_touching += edge_side(o, d, t.v0, t.v1) == 0 && edge_side(o, d, t.v1, t.v2) == 0 &&
+                                 edge_side(o, d, t.v2, t.v0) == 0 && !degenerate(t) && touches(seg(o, d, 0, kInf), t);
+            continue;
+        }
+        ++crossings;
+        // The contact of the whole line, from CGAL: the ray from o or the one from o backwards.
+        const Segment forward = seg(o, d, 0, kInf), backward = seg(o, {-d[0], -d[1], -d[2]}, 0, kInf);
+        const auto f = first_contact(forward, t), b = first_contact(backward, t);
+        ASSERT_TRUE(f || b) << "case " << i;
+        ASSERT_EQ(*crossing, f ? *f : -*b) << "case " << i;
+    }
+    EXPECT_GT(crossings, 2000);
+    EXPECT_GT(coplanar_touching, 10);
+}
+
 }  // namespace
 }  // namespace kdtrav::oracle
