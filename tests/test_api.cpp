@@ -5,9 +5,7 @@
 // names the rays every variant misses, and the generated variant names are right.
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cstring>
-#include <map>
 #include <type_traits>
 #include <vector>
 
@@ -17,41 +15,17 @@
 #include "testkit/reference.hpp"
 #include "testkit/scenes.hpp"
 #include "testkit/trees.hpp"
+#include "tree_image.hpp"
 
 namespace kdtrav {
 namespace {
 
 using testkit::same_hit;
 
-// The soup as a vertex buffer and index triples, each distinct vertex stored once.
-struct Indexed {
-    std::vector<Vec3> vertices;
-    std::vector<IndexTriple> triangles;
-
-    explicit Indexed(std::span<const Triangle> soup) {
-        std::map<std::array<std::uint32_t, 3>, std::uint32_t> seen;
-        for (const Triangle& t : soup) {
-            IndexTriple ids{};
-            const Vec3* corners[3] = {&t.v0, &t.v1, &t.v2};
-            for (int k = 0; k < 3; ++k) {
-                const Vec3& v = *corners[k];
-                const std::array<std::uint32_t, 3> key{std::bit_cast<std::uint32_t>(v[0]),
-                                                       std::bit_cast<std::uint32_t>(v[1]),
-                                                       std::bit_cast<std::uint32_t>(v[2])};
-                auto [it, fresh] = seen.try_emplace(key, static_cast<std::uint32_t>(vertices.size()));
-                if (fresh) vertices.push_back(v);
-                ids[k] = it->second;
-            }
-            triangles.push_back(ids);
-        }
-    }
-    IndexedMesh mesh() const { return {vertices, triangles}; }
-};
-
 TEST(Api, IndexedMeshBuildsTheSameTreeAndTracesTheSameHits) {
     const testkit::TestTree soup = testkit::build_test_tree(testkit::dyadic_grid_scene(7, 300));
     ASSERT_TRUE(soup.ok());
-    const Indexed indexed(soup.triangles);
+    const support::IndexedSoup indexed = support::index_soup(soup.triangles);
     ASSERT_LT(indexed.vertices.size(), 3 * soup.triangles.size()) << "the grid scene shares vertices";
     for (const SplitMethod method : {SplitMethod::sweep, SplitMethod::binned}) {
         BuildConfig config;
