@@ -44,7 +44,7 @@ endif()
 # and damaged images are refused with their status and byte (tests/tool_image.sh).
 if(TARGET kdtrav_tool)
   find_program(KDTRAV_BASH bash REQUIRED)
-  foreach(mode trace corrupt)
+  foreach(mode trace corrupt commands)
     add_test(NAME tool_image_${mode}
              COMMAND ${KDTRAV_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool_image.sh $<TARGET_FILE:kdtrav_tool>
                      ${CMAKE_CURRENT_BINARY_DIR}/tool_image_${mode} ${mode})

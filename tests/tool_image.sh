@@ -6,6 +6,10 @@
 #                                         several variants), bit for bit
 #   tool_image.sh KDTRAV WORKDIR corrupt  a damaged image is refused with its status and
 #                                         byte, a non-zero exit, never a crash
+#   tool_image.sh KDTRAV WORKDIR commands info, bench and verify use an image's own tree,
+#                                         not one rebuilt from its triangles (a binned
+#                                         image, whose node count the default sweep
+#                                         build does not have)
 set -euo pipefail
 kdtrav="$1" work="$2" mode="$3"
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
@@ -52,6 +56,30 @@ corrupt)
   printf '\x07' | dd of=version.kdt bs=1 seek=12 conv=notrunc status=none
   expect_refusal version.kdt "version.kdt: unsupported image version at byte 12"
   echo "damaged images refused"
+  ;;
+commands)
+  "$kdtrav" export "$mesh" --method binned -o binned.kdt >/dev/null
+  nodes_of() { "$kdtrav" info "$1" --json 2>/dev/null | grep -m1 '"nodes"' | tr -dc '0-9'; }
+  image_nodes=$(nodes_of binned.kdt) mesh_nodes=$(nodes_of "$mesh")
+  [[ -n $image_nodes && $image_nodes != "$mesh_nodes" ]] ||
+    { echo "FAIL: the binned image should have a node count of its own ($image_nodes vs $mesh_nodes)"; exit 1; }
+  grouped=$(sed -e ':a' -e 's/\B[0-9]\{3\}\>/,&/' -e 'ta' <<<"$image_nodes")  # as the text report prints it
+  "$kdtrav" bench binned.kdt --variant recursive-direction --size 32x32 --repeat 1 --json 2>/dev/null >bench.json
+  grep -q "\"nodes\": $image_nodes," bench.json || { echo "FAIL: bench did not trace the image's tree"; exit 1; }
+  grep -q '"builds": \[\]' bench.json || { echo "FAIL: bench timed a build of an image"; exit 1; }
+  set +e
+  "$kdtrav" verify binned.kdt --rays 100 >verify.txt 2>&1
+  rc=$?
+  set -e
+  cat verify.txt
+  if grep -q "built without the exact oracle" verify.txt; then
+    echo "verify: not built here, skipped"
+  else
+    [[ $rc -eq 0 ]] || { echo "FAIL: verify on the image exited $rc"; exit 1; }
+    grep -qF " $grouped nodes," verify.txt ||
+      { echo "FAIL: verify did not check the image's tree ($image_nodes nodes)"; exit 1; }
+  fi
+  echo "info, bench and verify used the image's tree ($image_nodes nodes)"
   ;;
 *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac

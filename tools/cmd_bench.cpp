@@ -209,6 +209,19 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
     }
 }
 
+BuildRun time_builds(support::BuiltScene& scene, const BuildConfig& config, int repeat, const std::string& name,
+                     std::size_t tree_bytes) {
+    BuildRun run{"kdtrav " + std::string(config.method == SplitMethod::binned ? "binned" : "sweep"), {}, tree_bytes};
+    PassProgress progress(run.who + " builds", repeat);
+    for (int k = 0; k < repeat; ++k) {
+        run.time.add(bench::time_of([&] { scene.result = build(scene.triangles, scene.arena, config); }));
+        if (scene.result.status != Status::ok)
+            throw Failure(name + ": rebuild failed: " + status_name(scene.result.status));
+        progress.pass_done();
+    }
+    return run;
+}
+
 void bench_embree(const support::BuiltScene& scene, std::span<const Ray> rays, const std::vector<Query>& queries,
                   int repeat, const std::vector<Hit>& reference, std::vector<BuildRun>& builds,
                   std::vector<QueryRun>& runs) {
@@ -274,11 +287,13 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
     out << "kdtrav bench: " << mesh.name << " (" << count(mesh.triangles.size()) << " triangles), " << count(n)
         << " rays (" << rays.kind << "), 1 thread, median of " << repeat << "\n\n";
     Table b({"build", "cpu s", "wall s", "bytes", "bytes/tri", "cpu time vs kdtrav"});
-    const double kd_build = builds.front().time.cpu();
+    const bool built = !builds.empty() && !builds.front().who.starts_with("embree");
+    const double kd_build = built ? builds.front().time.cpu() : 0.0;
+    if (!built) out << "  kdtrav: the tree of the image, as exported (nothing built)\n";
     for (const BuildRun& r : builds)
         b.add_row({r.who, fixed(r.time.cpu(), 3), fixed(r.time.wall(), 3), byte_size(double(r.bytes)),
                    fixed(double(r.bytes) / mesh.triangles.size(), 2), ratio(r.time.cpu(), kd_build)});
-    b.print(out);
+    if (!builds.empty()) b.print(out);
     out << "  kdtrav: " << count(tree.nodes) << " nodes, depth " << tree.depth << ", "
         << fixed(tree.references_per_triangle, 2) << " references/triangle, SAH cost " << fixed(tree.sah_cost, 1)
         << "; bytes are nodes + references" << (with_peer ? "; Embree's are its BVH and leaf triangles" : "") << "\n\n";
@@ -415,25 +430,16 @@ int cmd_bench(const std::vector<std::string>& args) {
     std::vector<Query> queries{Query::closest_hit};
     if (parsed.flag("--any-hit")) queries.push_back(Query::any_hit);
 
-    const support::Mesh mesh = load_input_mesh(parsed.positionals.empty() ? "" : parsed.positionals[0]);
+    // A mesh is built once untimed (progress bar, and the error message if the mesh is
+    // rejected), then K times into the same arena: the timing is the library's alone. A
+    // tree image is traced as it lies, as firmware would; there is no build to time.
+    Input input = load_input(parsed.positionals.empty() ? "" : parsed.positionals[0], config, true);
+    const support::Mesh& mesh = input.mesh;
+    support::BuiltScene& scene = input.scene;
     const Rays rays = bench_rays(parsed, support::bounds_of(mesh.triangles));
-    // One untimed build (progress bar, and the error message if the mesh is rejected),
-    // then K timed builds into the same arena: the timing is the library's alone.
-    support::BuiltScene scene = build_or_fail(mesh, config, true);
-    std::vector<BuildRun> builds{
-        {"kdtrav " + std::string(config.method == SplitMethod::binned ? "binned" : "sweep"), {}, 0}};
-    {
-        PassProgress progress(builds.front().who + " builds", repeat);
-        for (int k = 0; k < repeat; ++k) {
-            builds.front().time.add(
-                bench::time_of([&] { scene.result = build(scene.triangles, scene.arena, config); }));
-            if (scene.result.status != Status::ok)
-                throw Failure(mesh.name + ": rebuild failed: " + status_name(scene.result.status));
-            progress.pass_done();
-        }
-    }
-    const TreeSummary tree = summarize(scene, config);
-    builds.front().bytes = tree.bytes;
+    const TreeSummary tree = summarize(scene, input.config);
+    std::vector<BuildRun> builds;
+    if (!input.from_image()) builds.push_back(time_builds(scene, config, repeat, mesh.name, tree.bytes));
 
     std::vector<std::string> notes;
     std::vector<QueryRun> runs;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -151,8 +152,17 @@ void write_json(std::ostream& out, const support::Mesh& mesh, const Request& req
     j.end_object();
 }
 
+// A mesh is built by the checker (with the default configuration); a tree image's tree
+// is checked as it lies, the tree firmware would trace.
 template <class List>
-int verify_with(const support::Mesh& mesh, const Request& request) {
+std::unique_ptr<verify::Checker<List>> make_checker(Input& input) {
+    if (input.from_image()) return std::make_unique<verify::Checker<List>>(std::move(input.scene));
+    return std::make_unique<verify::Checker<List>>(input.mesh.triangles);
+}
+
+template <class List>
+int verify_with(Input& input, const Request& request) {
+    const support::Mesh& mesh = input.mesh;
     const std::size_t ray_count = request.rays, threads = request.threads;
     const std::uint64_t seed = request.seed;
     const std::string& mesh_arg = request.mesh_arg;
@@ -161,7 +171,8 @@ int verify_with(const support::Mesh& mesh, const Request& request) {
     using Clock = std::chrono::steady_clock;
     const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     const auto start = Clock::now();
-    const verify::Checker<List> checker(mesh.triangles);
+    const std::unique_ptr<verify::Checker<List>> checked = make_checker<List>(input);
+    const verify::Checker<List>& checker = *checked;
     if (!checker.built()) throw Failure(mesh.name + ": " + checker.build_error());
     const auto names = verify::Checker<List>::variant_names();
     out << "verify: " << mesh.name << ", " << count(mesh.triangles.size()) << " triangles, "
@@ -241,7 +252,8 @@ int cmd_verify(const std::vector<std::string>& args) {
         "bad intervals).\n"
         "Properties (docs/verification.md): SC segment coverage, RC reference completeness, PC primitive\n"
         "coverage, D agreement with brute force, T termination, AH any-hit consistency, BR bad rays.\n"
-        "MESH is a PLY or OBJ file; without it the built-in default scene is used. Exit status 1 on any\n"
+        "MESH is a PLY, OBJ or STL file, or a tree image (kdtrav export), whose tree is checked as it lies;\n"
+        "without it the built-in default scene is used. Exit status 1 on any\n"
         "violation, with a reproducer."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
@@ -256,10 +268,14 @@ int cmd_verify(const std::vector<std::string>& args) {
     request.variant = parsed.string_or("--variant", "all");
     request.threads = parsed.integer("--threads", std::max(1u, std::thread::hardware_concurrency()), 1, 256);
     request.json = wants_json(parsed);
-    const support::Mesh mesh = load_input_mesh(request.mesh_arg);
-    if (request.variant == "all") return verify_with<Variants>(mesh, request);
+    Input input;
+    if (is_image_file(request.mesh_arg))
+        input = load_input(request.mesh_arg, {}, false);
+    else
+        input.mesh = load_input_mesh(request.mesh_arg);
+    if (request.variant == "all") return verify_with<Variants>(input, request);
     int status = kExitOk;
-    if (!with_variant(request.variant, [&]<class V>() { status = verify_with<VariantList<V>>(mesh, request); }))
+    if (!with_variant(request.variant, [&]<class V>() { status = verify_with<VariantList<V>>(input, request); }))
         throw UsageError("--variant: no variant named '" + request.variant + "' (see kdtrav variants)");
     return status;
 #else

@@ -10,18 +10,6 @@
 namespace kdtrav::tool {
 namespace {
 
-// Whether the file starts with the image magic (a mesh never does: PLY starts "ply",
-// OBJ is text, binary STL's 80-byte header is free but its magic-free size rule decides).
-bool is_image_file(const std::string& path) {
-    if (path.empty() || path == "@default") return false;
-    std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (file == nullptr) return false;  // the mesh loader reports why
-    std::byte head[sizeof image_layout::kMagic];
-    const std::size_t got = std::fread(head, 1, sizeof head, file);
-    std::fclose(file);
-    return support::looks_like_image(std::span(head, got));
-}
-
 // Reads and opens an image file, or throws Failure naming the file, the refusal and the
 // byte at fault.
 OpenedImage open_image_file(const std::string& path, support::AlignedBytes& bytes) {
@@ -39,6 +27,18 @@ support::Mesh mesh_of(const OpenedImage& image, const std::string& path) {
 }
 
 }  // namespace
+
+// A mesh never starts with the image magic: PLY starts "ply", OBJ is text, and binary
+// STL's free 80-byte header is told apart by its size rule.
+bool is_image_file(const std::string& path) {
+    if (path.empty() || path == "@default") return false;
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) return false;  // the mesh loader reports why
+    std::byte head[sizeof image_layout::kMagic];
+    const std::size_t got = std::fread(head, 1, sizeof head, file);
+    std::fclose(file);
+    return support::looks_like_image(std::span(head, got));
+}
 
 support::Mesh load_input_mesh(const std::string& path) {
     if (is_image_file(path)) {

@@ -44,6 +44,10 @@ struct Input {
 // a Failure: "scene.kdt: image corrupt (checksum mismatch) at byte 1234".
 Input load_input(const std::string& path, const BuildConfig& config, bool show_progress);
 
+// Whether the file at `path` starts with the tree image magic (false for @default and
+// for files that cannot be read: the mesh loader then reports why).
+bool is_image_file(const std::string& path);
+
 // The input's tree image: an image's own bytes, or one written from the built tree.
 support::AlignedBytes image_of_input(const Input& input);
 

@@ -246,21 +246,15 @@ template <class List = Variants>
 class Checker {
 public:
     explicit Checker(std::vector<Triangle> triangles, const BuildConfig& config = {}) {
-        static_assert(List::size > 0);
         std::string error;
         built_ok_ = support::build_scene(std::move(triangles), config, scene_, error, false);
         build_error_ = error;
-        if (!built_ok_) return;
-        // A builder bug must be reported, not crash the oracle: judge only valid trees.
-        if (const Status v = validate_tree(scene_.tree()); v != Status::ok) {
-            built_ok_ = false;
-            build_error_ = std::string("the builder returned a tree that fails validate_tree (") + status_name(v) +
-                           "), " + std::to_string(scene_.tree().nodes.size()) + " nodes";
-            return;
-        }
-        tree_ = std::make_unique<TreeContext>(scene_.triangles, scene_.tree());
-        prepared_ = std::make_unique<PreparedList<List>>(scene_.tree());
+        if (built_ok_) adopt_tree();
     }
+
+    // A scene whose tree was made elsewhere, such as a tree image's (the tree's memory
+    // must outlive the checker).
+    explicit Checker(support::BuiltScene scene) : built_ok_(true), scene_(std::move(scene)) { adopt_tree(); }
 
     Checker(const Checker&) = delete;  // the tree context points into scene_
     Checker& operator=(const Checker&) = delete;
@@ -299,6 +293,20 @@ public:
     static std::vector<std::string> variant_names() { return names(List{}); }
 
 private:
+    void adopt_tree() {
+        static_assert(List::size > 0);
+        // A builder bug (or a tree from elsewhere) must be reported, not crash the oracle:
+        // judge only valid trees.
+        if (const Status v = validate_tree(scene_.tree()); v != Status::ok) {
+            built_ok_ = false;
+            build_error_ = std::string("the tree fails validate_tree (") + status_name(v) + "), " +
+                           std::to_string(scene_.tree().nodes.size()) + " nodes";
+            return;
+        }
+        tree_ = std::make_unique<TreeContext>(scene_.triangles, scene_.tree());
+        prepared_ = std::make_unique<PreparedList<List>>(scene_.tree());
+    }
+
     template <class... Vs>
     static std::vector<std::string> names(VariantList<Vs...>) {
         return {Vs::name...};
