@@ -528,6 +528,72 @@ TEST(TriangleTest, Regression_HitDistanceUnderflowsAt1e_19) {
     EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << hex(h.t);
 }
 
+// detail::certain_sign, the float filter's 2x2 determinant, returns the exact sign of
+// x*y - z*w or 0. Exact reference: in double the products are exact and the difference
+// is zero only when the exact one is. The inputs nearly cancel (w = fl(x*y / z)), where
+// the rounded products are often equal: calling 0 positive (>= for >) or fusing the
+// multiply-add (std::fma(x, y, -(z * w))) fails here.
+TEST(TriangleTest, CertainSignIsTheExactSign) {
+    testkit::Rng rng(21);
+    int certain = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        const auto value = [&] {  // sign, 24-bit mantissa, exponent in [-40, 40]
+            const float m = 1.0f + static_cast<float>(rng.below(1u << 23)) * 0x1p-23f;
+            const float e = std::ldexp(m, static_cast<int>(rng.below(81)) - 40);
+            return rng.below(2) ? -e : e;
+        };
+        const float x = value(), y = value(), z = value();
+        const float w = rng.below(4) == 0 ? value() : x * y / z;
+        const double exact = static_cast<double>(x) * y - static_cast<double>(z) * w;
+        const int expected = exact > 0 ? 1 : (exact < 0 ? -1 : 0);
+        const int got = detail::certain_sign(x, y, z, w);
+        certain += got != 0;
+        ASSERT_TRUE(got == 0 || got == expected)
+            << "x=" << hex(x) << " y=" << hex(y) << " z=" << hex(z) << " w=" << hex(w) << ": got " << got;
+    }
+    EXPECT_GT(certain, n / 5) << "the filter should decide the inputs that do not cancel";
+}
+
+// The float filter of the triangle test (triangle.hpp) must make exactly the double
+// path's decisions: the same bits for every
+// triangle and ray, on the hazards that put exact edge values at zero or near it (rays
+// through vertices and along edges, grid scenes, degenerate triangles), at scales
+// spanning the filter's window. (These rays rarely put an edge value within the float
+// rounding of zero; CertainSignIsTheExactSign below is the test that bites.)
+TEST(TriangleTest, FloatFilterMakesTheDoublePathsDecisions) {
+    const std::vector<Triangle> scenes[] = {testkit::dyadic_grid_scene(3, 60), testkit::box_scene(4, 6),
+                                            testkit::degenerate_scene(5, 40), testkit::random_soup(6, 60),
+                                            testkit::flat_scene(7, 40)};
+    std::uint64_t compared = 0, hits = 0;
+    for (const std::vector<Triangle>& base : scenes) {
+        for (const float scale : {0x1p-60f, 1.0f, 0x1p+40f}) {
+            std::vector<Triangle> tris = base;
+            for (Triangle& t : tris) t = {t.v0 * scale, t.v1 * scale, t.v2 * scale};
+            const Box box = support::bounds_of(tris);
+            testkit::Rng rng(11);
+            std::vector<Ray> rays = testkit::vertex_rays(rng, box, tris, 150);
+            for (const Ray& r : testkit::edge_rays(rng, tris, 150)) rays.push_back(r);
+            for (const Ray& r : testkit::aimed_rays(rng, box, tris, 100)) rays.push_back(r);
+            for (const Ray& r : testkit::axis_aligned_rays(rng, box, tris, 100)) rays.push_back(r);
+            for (const Ray& ray : rays) {
+                const TrianglePrecomputed pre(ray);
+                for (const Triangle& tri : tris) {
+                    const TriangleHit f = intersect<true>(pre, tri, ray.tmin, ray.tmax);
+                    const TriangleHit d = intersect<false>(pre, tri, ray.tmin, ray.tmax);
+                    ++compared;
+                    hits += d.hit;
+                    ASSERT_TRUE(f.hit == d.hit && bits(f.t) == bits(d.t) && bits(f.u) == bits(d.u) &&
+                                bits(f.v) == bits(d.v))
+                        << describe(ray) << " scale " << hex(scale) << ": filtered " << f.hit << " t=" << hex(f.t)
+                        << ", double " << d.hit << " t=" << hex(d.t);
+                }
+            }
+        }
+    }
+    EXPECT_GT(hits, compared / 100) << "the rays should hit often enough to test the hit path too";
+}
+
 // ---------------------------------------------------------------------------------
 // Named hazard rays: the classic failure cases written out by hand, on every hand-built
 // tree shape, so that a regression in one of them is reported by name. (No traversal
