@@ -7,7 +7,6 @@
 
 #include <bit>
 #include <cstring>
-#include <new>
 
 #include "kdtrav/budget.hpp"
 #include "kdtrav/image.hpp"
@@ -69,10 +68,15 @@ static_assert(sizeof(SceneState) <= KDTRAV_SCENE_SIZE, "raise KDTRAV_SCENE_SIZE 
 static_assert(alignof(SceneState) <= KDTRAV_SCENE_ALIGN && alignof(kdtrav_scene) >= KDTRAV_SCENE_ALIGN);
 static_assert(std::is_trivially_copyable_v<SceneState>, "a C caller may copy a kdtrav_scene");
 
-const SceneState* opened(const kdtrav_scene* scene) {
-    if (scene == nullptr) return nullptr;
-    const auto* state = std::launder(reinterpret_cast<const SceneState*>(scene->opaque.bytes));
-    return state->mark == kOpenMark ? state : nullptr;
+// The state goes in and out of the caller's bytes by memcpy, which is defined for a
+// trivially copyable type whatever those bytes held before (a C caller may copy or zero
+// a kdtrav_scene), and constructs nothing in caller storage.
+void store(kdtrav_scene& scene, const SceneState& state) { std::memcpy(scene.opaque.bytes, &state, sizeof state); }
+
+bool opened(const kdtrav_scene* scene, SceneState& state) {
+    if (scene == nullptr) return false;
+    std::memcpy(&state, scene->opaque.bytes, sizeof state);
+    return state.mark == kOpenMark;
 }
 
 Ray to_ray(const kdtrav_ray& r) { return std::bit_cast<Ray>(r); }
@@ -80,18 +84,18 @@ kdtrav_hit to_c(const Hit& h) { return std::bit_cast<kdtrav_hit>(h); }
 
 template <Query Q>
 kdtrav_status query(const kdtrav_scene* scene, const kdtrav_ray* ray, const kdtrav_budget* budget, kdtrav_hit* hit) {
-    const SceneState* state = opened(scene);
-    if (state == nullptr || ray == nullptr || hit == nullptr) return KDTRAV_INVALID_ARGUMENT;
+    SceneState state;
+    if (!opened(scene, state) || ray == nullptr || hit == nullptr) return KDTRAV_INVALID_ARGUMENT;
     const Ray r = to_ray(*ray);
     if (check_ray(r) != Status::ok) {
         *hit = to_c(detail::initial_hit(r));
         return KDTRAV_INVALID_RAY;
     }
     if (budget == nullptr) {
-        *hit = to_c(trace<Q>(state->tree, state->mesh, r));
+        *hit = to_c(trace<Q>(state.tree, state.mesh, r));
         return KDTRAV_OK;
     }
-    const BoundedHit b = trace<Q>(state->tree, state->mesh, r, Budget{budget->steps, budget->tests});
+    const BoundedHit b = trace<Q>(state.tree, state.mesh, r, Budget{budget->steps, budget->tests});
     *hit = to_c(b.hit);
     return static_cast<kdtrav_status>(b.status);
 }
@@ -115,21 +119,21 @@ const char* kdtrav_version_string(void) { return kdtrav::version_string(); }
 
 kdtrav_status kdtrav_scene_open(kdtrav_scene* scene, const void* image, size_t size, size_t* error_offset) {
     if (scene == nullptr || (image == nullptr && size != 0)) return KDTRAV_INVALID_ARGUMENT;
-    auto* state = new (scene->opaque.bytes) kdtrav::SceneState{};
+    kdtrav::store(*scene, kdtrav::SceneState{});  // not open, unless the image is accepted
     const kdtrav::OpenedImage img = kdtrav::open_image({static_cast<const std::byte*>(image), size});
     if (!img.ok()) {
         if (error_offset != nullptr) *error_offset = img.error_offset;
         return static_cast<kdtrav_status>(img.status);
     }
-    *state = {kdtrav::kOpenMark, img.scene.tree, img.scene.mesh};
+    kdtrav::store(*scene, {kdtrav::kOpenMark, img.scene.tree, img.scene.mesh});
     return KDTRAV_OK;
 }
 
 kdtrav_status kdtrav_scene_get_info(const kdtrav_scene* scene, kdtrav_scene_info* info) {
-    const kdtrav::SceneState* state = kdtrav::opened(scene);
-    if (state == nullptr || info == nullptr) return KDTRAV_INVALID_ARGUMENT;
-    const kdtrav::TreeView& tree = state->tree;
-    *info = {static_cast<std::uint32_t>(state->mesh.size()),
+    kdtrav::SceneState state;
+    if (!kdtrav::opened(scene, state) || info == nullptr) return KDTRAV_INVALID_ARGUMENT;
+    const kdtrav::TreeView& tree = state.tree;
+    *info = {static_cast<std::uint32_t>(state.mesh.size()),
              static_cast<std::uint32_t>(tree.nodes.size()),
              static_cast<std::uint32_t>(tree.references.size()),
              tree.depth,
