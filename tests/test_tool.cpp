@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -44,7 +46,9 @@ struct ToolRun {
 
 // Each test runs the tool in a scratch directory of its own.
 class ToolTest : public kdtrav::testkit::ScratchDirTest {
-protected:
+public:
+    using ScratchDirTest::path;
+
     // Runs `kdtrav ARGS` in the scratch directory (args are already shell-quoted).
     ToolRun run(const std::string& args) const {
         const fs::path out = path("stdout.txt"), err = path("stderr.txt");
@@ -322,6 +326,221 @@ TEST_F(ToolTest, VerifyIsCleanAndIndependentOfThreads) {
     EXPECT_FALSE(table(one.out).empty()) << one.out;
     EXPECT_EQ(table(one.out), table(two.out));
     EXPECT_NE(one.out.find("recursive-direction"), std::string::npos);
+}
+
+// The part of a verify report that does not depend on the machine: every line but the
+// one with the wall times (and thread and shard counts).
+std::string without_timings(const std::string& text) {
+    std::istringstream lines(text);
+    std::string kept;
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("wall time", 0) != 0) kept += line + "\n";
+    return kept;
+}
+
+// The same for the JSON document: without the "threads" field and "wall_seconds" object.
+std::string json_without_timings(const std::string& json) {
+    std::istringstream lines(json);
+    std::string kept;
+    bool in_seconds = false;
+    for (std::string line; std::getline(lines, line);) {
+        if (line.find("\"wall_seconds\": {") != std::string::npos) in_seconds = true;
+        if (!in_seconds && line.find("\"threads\": ") == std::string::npos) kept += line + "\n";
+        if (in_seconds && line.find('}') != std::string::npos) in_seconds = false;
+    }
+    return kept;
+}
+
+// Runs shards 1..n of `args` with -o shard<I>.json; true when each wrote its file.
+bool run_shards(const ToolTest& t, const std::string& args, int n);
+
+// kdtrav verify --shard I/N -o FILE and --merge: the merge of the shards prints exactly
+// the unsharded run's report and JSON (all but the timings), for a clean run of every
+// variant and for a broken variant with violations (the first 16 listed come from the
+// shards in ray order, whatever order the files are given in: in the last run, from
+// shards 1 and 2); shard 3 of the second run crosses the ray generator's block boundary (5120).
+// The first violation's --ray reproducer finds it again.
+TEST_F(ToolTest, VerifyShardsMergeToTheUnshardedRun) {
+    const std::string mesh = quoted(write_mesh());
+    const std::pair<std::string, int> runs[] = {
+        {"--rays 1500 --seed 7", 0},
+        {"--rays 6000 --seed 7 --variant broken-early-exit", 1},
+        {"--rays 240 --seed 7 --variant broken-early-exit", 1},  // fewer than 16 violations per shard
+    };
+    for (const auto& [args, status] : runs) {
+        const ToolRun whole = run("verify " + mesh + " " + args + " --threads 2 --json");
+        if (whole.err.find("without the exact oracle") != std::string::npos) GTEST_SKIP() << "built without the oracle";
+        ASSERT_EQ(whole.status, status) << args << "\n" << whole.err;
+        for (int i = 1; i <= 3; ++i) {
+            const ToolRun shard = run("verify " + mesh + " " + args + " --threads 1 --shard " + std::to_string(i) +
+                                      "/3 -o shard" + std::to_string(i) + ".json");
+            ASSERT_TRUE(shard.status == 0 || shard.status == status) << shard.out << shard.err;
+            ASSERT_TRUE(fs::exists(path("shard" + std::to_string(i) + ".json"))) << shard.err;
+        }
+        const ToolRun merged = run("verify --merge shard3.json shard1.json shard2.json --json");
+        ASSERT_EQ(merged.status, status) << merged.err;
+        EXPECT_EQ(without_timings(merged.err), without_timings(whole.err)) << args;
+        EXPECT_EQ(json_without_timings(merged.out), json_without_timings(whole.out)) << args;
+        EXPECT_NE(merged.err.find("wall time summed over 3 shards"), std::string::npos) << merged.err;
+        if (status == 0) {
+            EXPECT_NE(merged.err.find("no violations"), std::string::npos) << merged.err;
+            continue;
+        }
+        // The first violation's reproducer, as printed, finds the same violation.
+        const std::size_t at = merged.err.find("  reproduce: kdtrav verify ");
+        ASSERT_NE(at, std::string::npos) << merged.err;
+        const std::size_t line_start = merged.err.rfind('\n', at - 1) + 1;
+        const std::string violation = merged.err.substr(line_start, at - line_start);
+        const std::size_t from = at + std::string("  reproduce: kdtrav verify ").size();
+        const std::string command = merged.err.substr(from, merged.err.find('\n', from) - from);
+        const ToolRun again = run("verify " + command);
+        EXPECT_EQ(again.status, 1) << command << "\n" << again.out << again.err;
+        EXPECT_NE(again.out.find(violation), std::string::npos) << command << "\n" << violation << "\n" << again.out;
+    }
+}
+
+// --merge refuses shard sets that are not one complete run, naming the file and what is
+// wrong, with exit status 1 and never a crash. Each case makes shards 1..3 of a small
+// run (shard<I>.json), spoils them, and lists the files given to --merge.
+struct RefusalCase {
+    const char* name;
+    const char* files;     // given to --merge
+    const char* expected;  // in the message
+    std::function<void(const ToolTest&)> spoil;
+};
+
+class VerifyMergeRefuses : public ToolTest, public ::testing::WithParamInterface<RefusalCase> {};
+
+const std::string kShardRun = "--rays 300 --seed 5 --variant recursive-direction --threads 1";
+
+bool run_shards(const ToolTest& t, const std::string& args, int n) {
+    bool ok = true;
+    for (int i = 1; i <= n; ++i) {
+        const std::string file = "shard" + std::to_string(i) + ".json";
+        t.run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " -o " + file);
+        ok = ok && fs::exists(t.path(file));
+    }
+    return ok;
+}
+
+void replace_in_file(const fs::path& file, const std::string& from, const std::string& to) {
+    std::string text = read_file(file);
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    write_file(file, text.replace(at, from.size(), to));
+}
+
+TEST_P(VerifyMergeRefuses, WithAClearMessage) {
+    const RefusalCase& c = GetParam();
+    const std::string mesh = quoted(write_mesh());
+    const ToolRun probe = run("verify " + mesh + " --rays 1 --variant recursive-direction");
+    if (probe.err.find("without the exact oracle") != std::string::npos) GTEST_SKIP() << "built without the oracle";
+    ASSERT_TRUE(run_shards(*this, "verify " + mesh + " " + kShardRun, 3));
+    ASSERT_EQ(run("verify --merge shard1.json shard2.json shard3.json").status, 0);  // the control
+    c.spoil(*this);
+    const ToolRun r = run(std::string("verify --merge ") + c.files);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+    std::cout << "[" << c.name << "] " << r.err;
+}
+
+// A shard of the same run with another setting, made in a subdirectory and copied over.
+void other_shard(const ToolTest& t, const std::string& args) {
+    const std::string mesh = quoted(t.path("mesh.obj").string());
+    t.run("verify " + mesh + " " + args + " --shard 2/3 -o other.json");
+    fs::rename(t.path("other.json"), t.path("shard2.json"));
+}
+
+const RefusalCase kRefusals[] = {
+    {"truncated", "shard1.json shard2.json shard3.json", "kdtrav verify: shard2.json: truncated: ",
+     [](const ToolTest& t) {
+         const std::string text = read_file(t.path("shard2.json"));
+         write_file(t.path("shard2.json"), text.substr(0, text.size() / 2));
+     }},
+    {"empty", "shard1.json shard2.json shard3.json",
+     "shard3.json: truncated: ", [](const ToolTest& t) { write_file(t.path("shard3.json"), ""); }},
+    {"not JSON", "shard1.json shard2.json shard3.json", "shard2.json: not valid JSON: expected a value, found 'P'",
+     [](const ToolTest& t) { write_file(t.path("shard2.json"), "PLY is not JSON\n"); }},
+    {"JSON, not a result", "shard1.json shard2.json shard3.json",
+     "shard1.json: (document): not a kdtrav verify result file",
+     [](const ToolTest& t) { write_file(t.path("shard1.json"), "{\"command\": \"bench\", \"rays\": 300}"); }},
+    {"another format version", "shard1.json shard2.json shard3.json",
+     "shard3.json: result_format_version: format version 2; this kdtrav",
+     [](const ToolTest& t) {
+         replace_in_file(t.path("shard3.json"), "\"result_format_version\": 1", "\"result_format_version\": 2");
+     }},
+    {"another seed", "shard1.json shard2.json shard3.json",
+     "shard2.json: not a shard of the run shard1.json is from: the seed is 6 in shard2.json, 5 in shard1.json",
+     [](const ToolTest& t) { other_shard(t, "--rays 300 --seed 6 --variant recursive-direction"); }},
+    {"another ray count", "shard1.json shard2.json shard3.json", "the ray count is 301 in shard2.json, 300",
+     [](const ToolTest& t) { other_shard(t, "--rays 301 --seed 5 --variant recursive-direction"); }},
+    {"another variant", "shard1.json shard2.json shard3.json", "the variant selection is ropes in shard2.json",
+     [](const ToolTest& t) { other_shard(t, "--rays 300 --seed 5 --variant ropes"); }},
+    {"another mesh", "shard1.json shard2.json shard3.json",
+     "shard2.json: not a shard of the run shard1.json is from: the mesh digest",
+     [](const ToolTest& t) {
+         replace_in_file(t.path("mesh.obj"), "v -3 0 -3\n", "v -3 0.25 -3\n");  // one vertex moved
+         other_shard(t, kShardRun);
+     }},
+    {"another shard count", "shard1.json shard2.json shard3.json", "the shard count is 4 in shard3.json, 3",
+     [](const ToolTest& t) {
+         t.run("verify " + quoted(t.path("mesh.obj").string()) + " " + kShardRun + " --shard 3/4 -o shard3.json");
+     }},
+    {"duplicated shard", "shard1.json shard2.json shard3.json shard2.json",
+     "shard2.json: shard 2/3 is given twice (also shard2.json)", [](const ToolTest&) {}},
+    {"missing shard", "shard3.json shard1.json",
+     "shard 2/3 is missing: the run shard3.json is from has 3 shards, 2 given", [](const ToolTest&) {}},
+    {"a count that does not add up", "shard1.json shard2.json shard3.json",
+     "shard2.json: violations: not the sum of the counts (0)",
+     [](const ToolTest& t) { replace_in_file(t.path("shard2.json"), "\"violations\": 0", "\"violations\": 1"); }},
+    {"a range not its own", "shard1.json shard2.json shard3.json",
+     "shard2.json: shard: covers rays [0, 200), but shard 2/3 of 300 rays is [100, 200)",
+     [](const ToolTest& t) { replace_in_file(t.path("shard2.json"), "\"first_ray\": 100", "\"first_ray\": 0"); }},
+    {"a negative count", "shard1.json shard2.json shard3.json",
+     "shard3.json: variants[0].checked.T: expected an unsigned integer below 2^64, found -4",
+     [](const ToolTest& t) {
+         std::string text = read_file(t.path("shard3.json"));
+         const std::size_t at = text.find("\"T\": ", text.find("\"variants\""));
+         write_file(t.path("shard3.json"), text.replace(at, text.find(',', at) - at, "\"T\": -4"));
+     }},
+    {"no such file", "shard1.json shard2.json shard4.json", "shard4.json: cannot open: No such file",
+     [](const ToolTest&) {}},
+};
+
+INSTANTIATE_TEST_SUITE_P(Cases, VerifyMergeRefuses, ::testing::ValuesIn(kRefusals),
+                         [](const ::testing::TestParamInfo<RefusalCase>& info) {
+                             std::string name = info.param.name;
+                             for (char& ch : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                             return name;
+                         });
+
+// Hostile input: every prefix of a shard file, and the file with each of many single
+// bytes changed, is refused or merged, never a crash; a refusal names the file.
+TEST_F(ToolTest, VerifyMergeSurvivesDamagedShards) {
+    const std::string mesh = quoted(write_mesh());
+    const ToolRun probe = run("verify " + mesh + " --rays 1 --variant recursive-direction");
+    if (probe.err.find("without the exact oracle") != std::string::npos) GTEST_SKIP() << "built without the oracle";
+    ASSERT_TRUE(run_shards(*this, "verify " + mesh + " " + kShardRun, 2));
+    const std::string good = read_file(path("shard2.json"));
+    const std::string bytes[] = {"\"", "{", "[", "}", "0", "-", "\\", "\x01", "9", "e", ",", " "};
+    int refused = 0, cases = 0;
+    for (std::size_t at = 0; at < good.size(); at += 23) {
+        for (const std::string& variant :
+             {good.substr(0, at), std::string(good).replace(at, 1, bytes[(at / 23) % std::size(bytes)])}) {
+            write_file(path("shard2.json"), variant);
+            const ToolRun r = run("verify --merge shard1.json shard2.json");
+            ++cases;
+            ASSERT_TRUE(r.status == 0 || r.status == 1) << "status " << r.status << " at byte " << at << "\n" << r.err;
+            if (r.status == 1) {
+                ++refused;
+                EXPECT_EQ(r.err.rfind("kdtrav verify: shard2.json: ", 0), 0u) << r.err;
+            }
+        }
+    }
+    EXPECT_GT(refused, cases / 2);
+    std::cout << refused << " of " << cases << " damaged shard files refused, none crashed\n";
 }
 
 TEST_F(ToolTest, VersionPrintsTheVersion) {

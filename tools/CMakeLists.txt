@@ -46,5 +46,7 @@ set_target_properties(kdtrav_tool PROPERTIES OUTPUT_NAME kdtrav RUNTIME_OUTPUT_D
 # (KDTRAV_VERIFY on, CGAL and Boost found); otherwise the command says how to get it.
 if(TARGET kdtrav_verify)
   target_link_libraries(kdtrav_tool PRIVATE kdtrav_verify)
+  # The result files of `kdtrav verify -o` and --merge (sharded campaigns).
+  target_sources(kdtrav_tool PRIVATE json_reader.cpp verify_result.cpp)
   target_compile_definitions(kdtrav_tool PRIVATE KDTRAV_HAVE_VERIFY=1)
 endif()
