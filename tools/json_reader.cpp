@@ -103,7 +103,8 @@ private:
             expect(':', "':'");
             skip_space();
             JsonValue member = value(depth);
-            v.members.emplace_back(std::move(key), std::move(member));
+            v.keys.push_back(std::move(key));
+            v.items.push_back(std::move(member));
             skip_space();
             if (!at_end() && peek() == ',') {
                 ++pos_;
@@ -259,8 +260,8 @@ private:
 
 const JsonValue* JsonValue::find(std::string_view key) const {
     if (kind != Kind::object) return nullptr;
-    for (const auto& [k, v] : members)
-        if (k == key) return &v;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+        if (keys[i] == key) return &items[i];
     return nullptr;
 }
 

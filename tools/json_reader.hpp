@@ -29,9 +29,9 @@ public:
     Kind kind = Kind::null;
     std::size_t at = 0;  // byte offset of the value in the text, for messages
     bool boolean = false;
-    std::string text;  // a string's value, or a number's literal as written
-    std::vector<JsonValue> items;
-    std::vector<std::pair<std::string, JsonValue>> members;  // in document order
+    std::string text;               // a string's value, or a number's literal as written
+    std::vector<JsonValue> items;   // an array's elements, or an object's values
+    std::vector<std::string> keys;  // an object's keys, in document order (items[i] is keys[i]'s value)
 
     // The member called `key`, or nullptr (also when this is not an object).
     const JsonValue* find(std::string_view key) const;

@@ -143,8 +143,9 @@ public:
             const JsonValue& map = member(o, field, key);
             const std::string where = field + "." + key;
             if (map.kind != JsonValue::Kind::object) fail(map, where, "expected an object, found " + shown(map));
-            for (const auto& [name, n] : map.members)
-                (*counts)[index_of(property(map, where, name))] = unsigned_of(n, where + "." + name);
+            for (std::size_t i = 0; i < map.keys.size(); ++i)
+                (*counts)[index_of(property(map, where, map.keys[i]))] =
+                    unsigned_of(map.items[i], where + "." + map.keys[i]);
         }
         c.d_exemptions = unsigned_at(o, field, "d_exemptions");
         return c;
