@@ -266,12 +266,8 @@ void read_first_violations(const FileReader& r, const JsonValue& doc, Result& re
             r.fail(o, f, "more violations of " + variant + " listed than its counts say were kept");
         counts->first.push_back(std::move(found));
     }
-    for (Counts* c : [&] {
-             std::vector<Counts*> all{&result.builder};
-             for (Counts& v : result.variants) all.push_back(&v);
-             return all;
-         }())
-        std::sort(c->first.begin(), c->first.end(), before);
+    std::sort(result.builder.first.begin(), result.builder.first.end(), before);
+    for (Counts& c : result.variants) std::sort(c.first.begin(), c.first.end(), before);
 }
 
 Result read_result(const std::string& path) {
@@ -360,13 +356,13 @@ std::string shard_name(const Shard& s) { return std::to_string(s.index) + "/" + 
 // ---------------------------------------------------------------------------------
 
 void Counts::add_ray(std::uint64_t ray, const verify::Tally& tally) {
-    for (int p = 0; p < verify::kPropertyCount; ++p) {
-        checked[p] = sum(checked[p], tally.checked[p]);
-        violated[p] = sum(violated[p], tally.violated[p]);
-    }
-    d_exemptions = sum(d_exemptions, tally.d_exemptions);
+    Counts one;
+    one.checked = tally.checked;
+    one.violated = tally.violated;
+    one.d_exemptions = tally.d_exemptions;
     for (std::size_t k = 0; k < tally.violations.size(); ++k)
-        keep(first, {ray, k, tally.violations[k].property, tally.violations[k].detail});
+        one.first.push_back({ray, k, tally.violations[k].property, tally.violations[k].detail});
+    add(one);
 }
 
 void Counts::add(const Counts& o) {
