@@ -294,8 +294,8 @@ int cmd_verify(const std::vector<std::string>& args) {
          json_option()},
         "Rays: random, through vertices and edge midpoints, along edges, axis-aligned with signed zeros,\n"
         "from split planes, and every 64th ray malformed (NaN and infinite components, zero directions,\n"
-        "bad intervals). Ray i depends on the seed and i alone, so a run of N rays is the union of its\n"
-        "shards, and --ray I checks the ray a run with --seed S checked as ray I.\n"
+        "bad intervals). Ray i depends on the seed and i alone: a run of N rays is the union of its\n"
+        "shards, and --seed S --ray I checks alone the ray I of every run with seed S.\n"
         "Properties (docs/verification.md): SC segment coverage, RC reference completeness, PC primitive\n"
         "coverage, D agreement with brute force, T termination, AH any-hit consistency, BR bad rays.\n"
         "MESH is a PLY, OBJ or STL file, or a tree image (kdtrav export), whose tree is checked as it lies;\n"
