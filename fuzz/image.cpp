@@ -17,9 +17,9 @@
 // Input: the mode byte, the image (as long as its header's image size says, or all the
 // rest), then the rays' bytes (fuzz_bytes.hpp; zeros when absent).
 //
-// Seeds (fuzz/corpus/image/): small meshes exported by the tool, a mode byte in front and
+// Seeds (fuzz/corpus/fuzz_image/): small meshes exported by the tool, a mode byte in front and
 // ray bytes behind, e.g.
-//   kdtrav export fuzz/corpus/mesh/tetra.obj -o t.kdt
+//   kdtrav export fuzz/corpus/fuzz_obj/tetra.obj -o t.kdt
 //   { printf '\001'; cat t.kdt; head -c 64 /dev/urandom; } >tetra-resealed
 #include <cstdio>
 #include <cstdlib>

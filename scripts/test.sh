@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # Every test: installs what is needed, checks the library's house rules (g++ and clang
 # -Werror, freestanding headers, Cortex-M4F cross build and on-target run under QEMU, no
-# heap), runs a short libFuzzer campaign (clang, ASan + UBSan), then builds in Release
+# heap), builds the fuzzers as OSS-Fuzz would and runs a short libFuzzer campaign (clang,
+# ASan + UBSan), then builds in Release
 # and runs the whole ctest suite: unit tests, tool tests, RapidCheck properties against
 # the exact oracle, the bounded exhaustive check and the fuzz corpus replay.
 set -euo pipefail
@@ -12,15 +13,17 @@ jobs=$(nproc)
 
 scripts/check_library.sh
 
-# Short fuzz campaign: FUZZ_SECONDS per harness (default 30); any crash, leak,
-# sanitizer report or timeout leaves an artifact and fails the run.
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$jobs" --target fuzz_tree fuzz_mesh fuzz_differential fuzz_image
-rm -rf build-fuzz/fuzz-artifacts
-fuzz/run_campaign.sh all "${FUZZ_SECONDS:-30}" "$jobs"
-artifacts=$(find build-fuzz/fuzz-artifacts -type f | wc -l)
+# Fuzzing: every harness built by fuzz/build.sh in an OSS-Fuzz-like environment (clang,
+# ASan + UBSan, libFuzzer), its OUT checked and each fuzzer run on its zipped seed corpus
+# (fuzz/check_build.sh), then a short campaign of FUZZ_SECONDS per fuzzer (default 20)
+# with those binaries; any crash, leak, sanitizer report or timeout leaves an artifact
+# and fails the run.
+fuzz/check_build.sh build-oss-fuzz/out
+rm -rf build-oss-fuzz/fuzz-artifacts
+KDTRAV_FUZZ_BIN=build-oss-fuzz/out fuzz/run_campaign.sh all "${FUZZ_SECONDS:-20}" "$jobs"
+artifacts=$(find build-oss-fuzz/fuzz-artifacts -type f | wc -l)
 if [ "$artifacts" -ne 0 ]; then
-  echo "fuzz campaign left $artifacts artifact(s) in build-fuzz/fuzz-artifacts" >&2
+  echo "fuzz campaign left $artifacts artifact(s) in build-oss-fuzz/fuzz-artifacts" >&2
   exit 1
 fi
 

@@ -6,7 +6,7 @@ Usage:
   cmake -S . -B build-cov -G Ninja -DKDTRAV_TOOLS=OFF -DCMAKE_BUILD_TYPE=Release \
         -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS=--coverage -DCMAKE_EXE_LINKER_FLAGS=--coverage
   ninja -C build-cov test_properties test_teeth test_regressions exhaustive test_oracle \
-        fuzz_tree_replay fuzz_mesh_replay fuzz_differential_replay
+        fuzz_tree_replay fuzz_ply_replay fuzz_obj_replay fuzz_stl_replay fuzz_differential_replay
   (cd build-cov && ctest -j2 -R "Contract|Builder|Oracle|Teeth|Regression|verify_|fuzz_")
   verify/coverage_report.py build-cov
 
