@@ -56,7 +56,7 @@ for f in $expected; do
   if [[ ! -f "$zip" ]]; then
     problem "$f: no ${f}_seed_corpus.zip"
   else
-    in_zip=$(unzip -Z1 "$zip" | sort)
+    in_zip=$(cmake -E tar tf "$zip" | sort)
     in_dir=$(ls "$corpus" 2>/dev/null | sort)
     [[ -n "$in_zip" && "$in_zip" == "$in_dir" ]] || problem "$f: the zip does not hold exactly fuzz/corpus/$f"
   fi
@@ -75,7 +75,7 @@ for f in $expected; do
   flags=$(sed -n 's/^[[:space:]]*\([a-z_]*\)[[:space:]]*=[[:space:]]*\(.*\)$/-\1=\2/p' "$options" 2>/dev/null || true)
   seeds="$WORK/seeds/$f" artifacts="$WORK/artifacts/$f/"
   rm -rf "$seeds" "$artifacts" && mkdir -p "$seeds" "$artifacts"
-  [[ -f "$zip" ]] && unzip -q "$zip" -d "$seeds"
+  [[ -f "$zip" ]] && (cd "$seeds" && cmake -E tar xf "$zip")
   if ! (cd "$out" && ./"$f" $flags -max_total_time="$seconds" -timeout=10 -artifact_prefix="$artifacts" \
     "$seeds" >"$WORK/$f.log" 2>&1); then
     problem "$f: the run failed (log $WORK/$f.log)"
