@@ -12,7 +12,8 @@
 //   - a misaligned image is refused as misaligned, a truncated one is refused, a changed
 //     byte is refused or changes no answer; a refused open leaves the scene closed;
 //   - a NULL pointer or a scene never opened is KDTRAV_INVALID_ARGUMENT, *hit untouched;
-//   - kdtrav_status_string never returns NULL or "".
+//   - kdtrav_status_string never returns NULL or ""; kdtrav_self_check passes;
+//     kdtrav_version_string spells kdtrav_version.
 // Needs the library and support/ only (no oracle), so it builds under MemorySanitizer.
 #include <bit>
 #include <cstdio>
@@ -159,6 +160,11 @@ void check_damaged(const kdtrav_scene& opened, const Expected& cpp, std::span<co
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     fuzz::Bytes in(data, size);
+    expect(kdtrav_self_check() == KDTRAV_OK, "kdtrav_self_check refused this build's floating point");
+    const int v = kdtrav_version();
+    expect(std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100) ==
+               kdtrav_version_string(),
+           "kdtrav_version_string is not kdtrav_version");
     for (int s = 0; s < 128; ++s) {
         const char* name = kdtrav_status_string(static_cast<kdtrav_status>(s));
         expect(name != nullptr && name[0] != '\0', "kdtrav_status_string gave no name");

@@ -23,7 +23,7 @@ export LIB_FUZZING_ENGINE=-fsanitize=fuzzer
 export CXXFLAGS="-O1 -fno-omit-frame-pointer -gline-tables-only -fprofile-instr-generate -fcoverage-mapping"
 "$root/fuzz/build.sh" >"$dir/build.log" 2>&1 || { tail -30 "$dir/build.log"; exit 1; }
 
-objects=()
+bins=()
 for bin in $(find "$out" -maxdepth 1 -type f -executable | sort); do
   f=$(basename "$bin")
   inputs=("$root/fuzz/corpus/$f")
@@ -32,9 +32,11 @@ for bin in $(find "$out" -maxdepth 1 -type f -executable | sort); do
   # -runs=0: each input once, no mutation; the profile is written at exit.
   LLVM_PROFILE_FILE="$dir/profiles/$f.profraw" "$bin" -runs=0 -rss_limit_mb=4096 "${inputs[@]}" \
     >"$dir/$f.log" 2>&1 || { tail -5 "$dir/$f.log"; echo "$f failed on its corpus" >&2; exit 1; }
-  objects+=(-object "$bin")
+  bins+=("$bin")
 done
 llvm-profdata-14 merge -sparse "$dir"/profiles/*.profraw -o "$dir/fuzz.profdata"
+objects=("${bins[0]}")  # llvm-cov: the first binary, then -object for each further one
+for bin in "${bins[@]:1}"; do objects+=(-object "$bin"); done
 llvm-cov-14 export -summary-only -instr-profile "$dir/fuzz.profdata" "${objects[@]}" "$root/lib" >"$dir/summary.json"
 
 table=$(python3 - "$dir/summary.json" "$root" <<'EOF'
