@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Runs a libFuzzer campaign for one harness (or all) for N seconds with -fork workers,
-# then merges the new inputs into a work corpus (not the committed seed corpus: minimise
-# with -merge=1 and copy small, interesting ones into fuzz/corpus/<fuzzer>/ by hand, and
-# every crash into verify/regressions/ as a named case).
+# then merges the new inputs into a work corpus (not the committed seed corpus: merge that
+# into fuzz/corpus/<fuzzer>/ with -merge=1 -use_counters=0, docs/verification.md, and keep
+# every crash as a named regression input).
 #
 #   fuzz/run_campaign.sh [FUZZER|all] [SECONDS] [WORKERS]
 #   FUZZER: a directory name of fuzz/corpus/ (fuzz_differential, fuzz_tree, ...; default
