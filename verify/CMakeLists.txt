@@ -28,7 +28,7 @@ target_link_libraries(kdtrav_oracle PUBLIC kdtrav Boost::headers gmp PRIVATE CGA
 target_compile_options(kdtrav_oracle PRIVATE -Wall -Wextra)
 
 # The property checks shared by the tests, the fuzzers and `kdtrav verify`.
-add_library(kdtrav_verify STATIC properties.cpp scenes.cpp)
+add_library(kdtrav_verify STATIC properties.cpp scenes.cpp hit_accuracy.cpp)
 target_include_directories(kdtrav_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_testkit kdtrav_support kdtrav)
 target_compile_options(kdtrav_verify PRIVATE -Wall -Wextra)
@@ -66,4 +66,5 @@ add_test(NAME verify_exhaustive COMMAND exhaustive)
 set_tests_properties(verify_exhaustive PROPERTIES TIMEOUT 900)
 
 kdtrav_verify_test(test_regressions regressions/test_regressions.cpp)
+kdtrav_verify_test(test_hit_accuracy test_hit_accuracy.cpp)
 
