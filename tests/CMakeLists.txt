@@ -17,7 +17,8 @@ foreach(source ${KDTRAV_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE kdtrav kdtrav_support kdtrav_testkit_gtest kdtrav_alloc_counter GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
   target_compile_definitions(${name} PRIVATE KDTRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # A looping traversal fails its test in minutes, not at ctest's 25-minute default.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
 endforeach()
 
 # The C API from C99 (tests/c_api/): not a GoogleTest program.

@@ -42,7 +42,7 @@ include(GoogleTest)
 
 add_executable(test_oracle oracle/test_oracle.cpp)
 target_link_libraries(test_oracle PRIVATE kdtrav_oracle GTest::gtest_main)
-gtest_discover_tests(test_oracle DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_oracle DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS verify)
 
 # RC_PARAMS for ctest: deterministic in CI; raise max_success for a nightly run.
 set(KDTRAV_RC_PARAMS "max_success=3000 seed=20261213" CACHE STRING "RC_PARAMS for the RapidCheck properties")
@@ -52,7 +52,7 @@ function(kdtrav_verify_test name)
   target_link_libraries(${name} PRIVATE kdtrav_verify kdtrav_testkit_gtest rapidcheck_gtest rapidcheck GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE KDTRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=${KDTRAV_RC_PARAMS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS verify ENVIRONMENT "RC_PARAMS=${KDTRAV_RC_PARAMS}")
 endfunction()
 
 kdtrav_verify_test(test_properties test_properties.cpp)
@@ -63,7 +63,7 @@ add_executable(exhaustive exhaustive.cpp)
 target_link_libraries(exhaustive PRIVATE kdtrav_verify)
 target_compile_options(exhaustive PRIVATE -Wall -Wextra)
 add_test(NAME verify_exhaustive COMMAND exhaustive)
-set_tests_properties(verify_exhaustive PROPERTIES TIMEOUT 900)
+set_tests_properties(verify_exhaustive PROPERTIES TIMEOUT 900 LABELS verify)
 
 kdtrav_verify_test(test_regressions regressions/test_regressions.cpp)
 kdtrav_verify_test(test_hit_accuracy test_hit_accuracy.cpp)

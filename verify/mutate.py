@@ -14,11 +14,13 @@ answer; they are run too, and one that is caught was not equivalent after all.
   verify/mutate.py --check            every mutant applies (its text occurs exactly once)
   verify/mutate.py [--only ID,...] [--jobs N] [--work DIR] [--markdown FILE]
 
-The ctest run excludes package_consumers (an install round trip no mutant can affect).
-It takes a few minutes per mutant on 2 cores: most mutants touch a header that every
-variant includes.
+The suite runs in stages (STAGES: unit tests, then the verifier's tests, then the rest
+but package_consumers, an install round trip no mutant can affect); a mutant stops at the
+first stage that catches it. Most mutants touch a header every variant includes, so each
+takes minutes on 2 cores.
 """
 import argparse
+import json
 import os
 import re
 import shutil
@@ -109,15 +111,26 @@ def first_failure(log):
     return m.group(1) if m else "ctest (see log)"
 
 
+# The suite in stages, cheapest first, as SQLite's veryquick/quick/full: a mutant is
+# built and tested stage by stage and stops at the first stage that catches it, so most
+# mutants rebuild only the unit tests. A stage is a ctest label selection; what it builds
+# is read from ctest itself (the executables its tests run).
+STAGES = [("unit", ["-L", "^unit$"]), ("verify", ["-L", "^verify$"]),
+          ("rest", ["-LE", "^(unit|verify)$", "-E", "^package_consumers$"])]
+
+
 class Suite:
     def __init__(self, work, jobs):
         self.src = os.path.join(work, "src")
         self.build = os.path.join(work, "build")
         self.logs = os.path.join(work, "logs")
         self.jobs = str(jobs)
+        self.targets = {}
         os.makedirs(self.logs, exist_ok=True)
 
     def export_head(self):
+        # git archive keeps the commit's time as every file's mtime, so a scratch tree
+        # exported again over an old one rebuilds only what changed.
         os.makedirs(self.src, exist_ok=True)
         archive = subprocess.run(["git", "-C", REPO, "archive", "HEAD"], check=True, capture_output=True).stdout
         subprocess.run(["tar", "-x", "-C", self.src], input=archive, check=True)
@@ -127,14 +140,35 @@ class Suite:
                     "-DKDTRAV_TESTS=ON", "-DKDTRAV_TOOLS=ON", "-DKDTRAV_VERIFY=ON", "-DKDTRAV_INSTALL=OFF"],
                    self.src, os.path.join(self.logs, "configure.log"))
 
+    def stage_targets(self, selection):
+        """The build targets a stage's tests run: every argument of a test's command that
+        is a file of the build tree."""
+        listing = subprocess.run(["ctest", "--test-dir", self.build, "--show-only=json-v1", *selection],
+                                 capture_output=True, text=True, check=True).stdout
+        targets = set()
+        for test in json.loads(listing).get("tests", []):
+            for arg in test.get("command", []):
+                if arg.startswith(self.build + os.sep):
+                    targets.add(os.path.basename(arg))
+        return sorted(targets)
+
     def build_and_test(self, name):
-        build_log = os.path.join(self.logs, f"{name}.build.log")
-        if run(["cmake", "--build", self.build, "-j", self.jobs], self.src, build_log) != 0:
-            return "build failed", build_log
-        test_log = os.path.join(self.logs, f"{name}.ctest.log")
-        rc = run(["ctest", "--test-dir", self.build, "-j", self.jobs, "--stop-on-failure", "--timeout", "600",
-                  "-E", "^package_consumers$", "--output-on-failure"], self.src, test_log)
-        return ("passed" if rc == 0 else first_failure(test_log)), test_log
+        """'passed', or the stage and the first failing test, or 'build failed'."""
+        for stage, selection in STAGES:
+            if stage not in self.targets:
+                # ctest knows a gtest executable's tests only after it was built once.
+                run(["cmake", "--build", self.build, "-j", self.jobs], self.src, os.path.join(self.logs, "all.log"))
+                self.targets[stage] = self.stage_targets(selection)
+            build_log = os.path.join(self.logs, f"{name}.{stage}.build.log")
+            if run(["cmake", "--build", self.build, "-j", self.jobs, "--target", *self.targets[stage]], self.src,
+                   build_log) != 0:
+                return "build failed", build_log
+            test_log = os.path.join(self.logs, f"{name}.{stage}.ctest.log")
+            rc = run(["ctest", "--test-dir", self.build, "-j", self.jobs, "--stop-on-failure", "--timeout", "600",
+                      "--output-on-failure", *selection], self.src, test_log)
+            if rc != 0:
+                return f"{stage}: {first_failure(test_log)}", test_log
+        return "passed", None
 
 
 def mutate_all(mutants, args):
