@@ -142,13 +142,13 @@ class Suite:
 
     def stage_targets(self, selection):
         """The build targets a stage's tests run: every argument of a test's command that
-        is a file of the build tree."""
+        is an executable file of the build tree (not a directory a test writes to)."""
         listing = subprocess.run(["ctest", "--test-dir", self.build, "--show-only=json-v1", *selection],
                                  capture_output=True, text=True, check=True).stdout
         targets = set()
         for test in json.loads(listing).get("tests", []):
             for arg in test.get("command", []):
-                if arg.startswith(self.build + os.sep):
+                if arg.startswith(self.build + os.sep) and os.path.isfile(arg) and os.access(arg, os.X_OK):
                     targets.add(os.path.basename(arg))
         return sorted(targets)
 
