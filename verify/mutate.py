@@ -129,11 +129,29 @@ class Suite:
         os.makedirs(self.logs, exist_ok=True)
 
     def export_head(self):
-        # git archive keeps the commit's time as every file's mtime, so a scratch tree
-        # exported again over an old one rebuilds only what changed.
-        os.makedirs(self.src, exist_ok=True)
+        """The committed tree in src/. Over an earlier export only the files whose
+        content changed are written (git archive stamps every file with the commit's
+        time), so that the scratch build rebuilds only what a new commit changed."""
+        stage = os.path.join(os.path.dirname(self.src), "stage")
+        shutil.rmtree(stage, ignore_errors=True)
+        os.makedirs(stage)
         archive = subprocess.run(["git", "-C", REPO, "archive", "HEAD"], check=True, capture_output=True).stdout
-        subprocess.run(["tar", "-x", "-C", self.src], input=archive, check=True)
+        subprocess.run(["tar", "-x", "-C", stage], input=archive, check=True)
+        wanted = set()
+        for root, _, files in os.walk(stage):
+            for name in files:
+                rel = os.path.relpath(os.path.join(root, name), stage)
+                wanted.add(rel)
+                old, new = os.path.join(self.src, rel), os.path.join(stage, rel)
+                if not os.path.isfile(old) or open(old, "rb").read() != open(new, "rb").read():
+                    os.makedirs(os.path.dirname(old), exist_ok=True)
+                    shutil.copy2(new, old)
+        for root, _, files in os.walk(self.src):
+            for name in files:
+                path = os.path.join(root, name)
+                if os.path.relpath(path, self.src) not in wanted:
+                    os.remove(path)
+        shutil.rmtree(stage)
 
     def configure(self):
         return run(["cmake", "-S", self.src, "-B", self.build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
