@@ -145,7 +145,7 @@ class Suite:
                 old, new = os.path.join(self.src, rel), os.path.join(stage, rel)
                 if not os.path.isfile(old) or open(old, "rb").read() != open(new, "rb").read():
                     os.makedirs(os.path.dirname(old), exist_ok=True)
-                    shutil.copy2(new, old)
+                    shutil.copyfile(new, old)  # mtime now: newer than any object built from the old content
         for root, _, files in os.walk(self.src):
             for name in files:
                 path = os.path.join(root, name)
