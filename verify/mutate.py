@@ -253,7 +253,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--check", action="store_true", help="only check that every mutant applies")
     p.add_argument("--source", default=REPO, help="tree --check looks at (default: this repository)")
-    p.add_argument("--only", help="comma-separated mutant ids")
+    p.add_argument("--only", help="comma-separated mutant ids, run in this order")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     p.add_argument("--work", help="scratch directory (default: a new temporary one)")
     p.add_argument("--markdown", help="write the result table to this file")
@@ -264,7 +264,8 @@ def main():
         unknown = [w for w in wanted if w not in {m.id for m in mutants}]
         if unknown:
             sys.exit("unknown mutant id(s): " + ", ".join(unknown))
-        mutants = [m for m in mutants if m.id in wanted]
+        by_id = {m.id: m for m in mutants}
+        mutants = [by_id[w] for w in wanted]  # in the order given
     if args.check:
         return check(mutants, args.source)
     if shutil.which("ninja") is None:
