@@ -13,7 +13,7 @@ run_pkgs=(cmake ninja-build g++ libembree-dev zlib1g-dev)
 verify_pkgs=("${run_pkgs[@]}" libcgal-dev libboost-dev libgmp-dev libmpfr-dev)
 test_pkgs=("${verify_pkgs[@]}" libgtest-dev librapidcheck-dev pkg-config
            clang-14 libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
-           libstdc++-arm-none-eabi-newlib qemu-system-arm)
+           libstdc++-arm-none-eabi-newlib qemu-system-arm python3)
 case "$kind" in
   run) pkgs=("${run_pkgs[@]}") ;;
   verify) pkgs=("${verify_pkgs[@]}") ;;

@@ -68,3 +68,7 @@ set_tests_properties(verify_exhaustive PROPERTIES TIMEOUT 900 LABELS verify)
 kdtrav_verify_test(test_regressions regressions/test_regressions.cpp)
 kdtrav_verify_test(test_hit_accuracy test_hit_accuracy.cpp)
 
+# Every mutant of verify/mutants.tsv still applies to the sources (verify/mutate.py runs them).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME mutants_apply COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mutate.py --check
+                                    --source ${PROJECT_SOURCE_DIR})
