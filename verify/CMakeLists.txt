@@ -22,13 +22,13 @@ if(NOT CGAL_FOUND OR NOT Boost_FOUND)
 endif()
 
 # The oracle: CGAL stays private to its one translation unit.
-add_library(kdtrav_oracle STATIC oracle/oracle.cpp)
+add_library(kdtrav_oracle STATIC oracle/oracle.cpp oracle/filter.cpp oracle/parameters.cpp)
 target_include_directories(kdtrav_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_oracle PUBLIC kdtrav Boost::headers gmp PRIVATE CGAL::CGAL)
 target_compile_options(kdtrav_oracle PRIVATE -Wall -Wextra)
 
 # The property checks shared by the tests, the fuzzers and `kdtrav verify`.
-add_library(kdtrav_verify STATIC properties.cpp scenes.cpp hit_accuracy.cpp)
+add_library(kdtrav_verify STATIC properties.cpp scenes.cpp hit_accuracy.cpp candidates.cpp)
 target_include_directories(kdtrav_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_testkit kdtrav_support kdtrav)
 target_compile_options(kdtrav_verify PRIVATE -Wall -Wextra)
@@ -43,6 +43,12 @@ include(GoogleTest)
 add_executable(test_oracle oracle/test_oracle.cpp)
 target_link_libraries(test_oracle PRIVATE kdtrav_oracle GTest::gtest_main)
 gtest_discover_tests(test_oracle DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS verify)
+
+# The filters against the exact arithmetic (KDTRAV_FILTER_CASES sets the size).
+add_executable(test_filter oracle/test_filter.cpp)
+target_link_libraries(test_filter PRIVATE kdtrav_oracle kdtrav_testkit GTest::gtest_main)
+target_compile_options(test_filter PRIVATE -Wall -Wextra)
+gtest_discover_tests(test_filter DISCOVERY_TIMEOUT 60)
 
 # RC_PARAMS for ctest: deterministic in CI; raise max_success for a nightly run.
 set(KDTRAV_RC_PARAMS "max_success=3000 seed=20261213" CACHE STRING "RC_PARAMS for the RapidCheck properties")
@@ -72,3 +78,5 @@ kdtrav_verify_test(test_hit_accuracy test_hit_accuracy.cpp)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME mutants_apply COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mutate.py --check
                                     --source ${PROJECT_SOURCE_DIR})
+
+kdtrav_verify_test(test_candidates test_candidates.cpp)

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "oracle/oracle.hpp"
+#include "oracle/parameters.hpp"
 #include "testkit/describe.hpp"
 #include "testkit/reference.hpp"
 #include "testkit/trees.hpp"
@@ -19,7 +20,8 @@ using testkit::describe;
 using testkit::same_bits;
 using testkit::same_hit;
 
-using oracle::Interval;
+using oracle::Param;
+using oracle::ParamInterval;
 using oracle::Rational;
 
 const char* property_name(Property p) {
@@ -78,7 +80,7 @@ std::string Tally::summary() const {
 // The tree as the oracle sees it.
 
 TreeContext::TreeContext(std::span<const Triangle> triangles, const TreeView& tree)
-    : triangles_(triangles), tree_(tree), sorted_refs_(tree.nodes.size()) {
+    : triangles_(triangles), tree_(tree), sorted_refs_(tree.nodes.size()), candidates_(triangles) {
     for (const testkit::NodeCell& c : testkit::node_cells(tree)) cells_.push_back(c.cell);
     for (std::uint32_t i = 0; i < tree.nodes.size(); ++i) {
         const Node& n = tree.nodes[i];
@@ -130,19 +132,19 @@ void TreeContext::check_references(Tally& tally) const {
 struct RayContext::Memo {
     const TreeContext* tree = nullptr;
     Ray ray;
-    std::unordered_map<std::uint32_t, Interval> leaf_interval;    // cell ∩ [tmin, +inf)
-    std::map<std::uint32_t, std::vector<std::uint32_t>> touched;  // by t_stop bits
+    std::unordered_map<std::uint32_t, ParamInterval> leaf_interval;  // cell ∩ [tmin, +inf)
+    std::map<std::uint32_t, std::vector<std::uint32_t>> touched;     // by t_stop bits
     std::map<std::pair<std::uint32_t, std::uint32_t>, bool> touches_prim;
 
     oracle::Segment segment(float t_stop) const { return {ray.org, ray.dir, ray.tmin, t_stop}; }
 
-    const Interval& cell_interval(std::uint32_t leaf) {
+    // The ray from tmin on: every parameter of this ray compares on its line.
+    oracle::Segment line() const { return segment(std::numeric_limits<float>::infinity()); }
+
+    const ParamInterval& cell_interval(std::uint32_t leaf) {
         auto it = leaf_interval.find(leaf);
         if (it == leaf_interval.end())
-            it = leaf_interval
-                     .emplace(leaf,
-                              oracle::box_parameters(segment(std::numeric_limits<float>::infinity()), tree->cell(leaf)))
-                     .first;
+            it = leaf_interval.emplace(leaf, oracle::parameter_interval(line(), tree->cell(leaf))).first;
         return it->second;
     }
 
@@ -199,8 +201,9 @@ RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside
       memo_(std::make_unique<Memo>()) {
     memo_->tree = &tree;
     memo_->ray = ray;
-    // Brute force: the same float test and tie-break as every variant's intersector.
-    brute_closest_ = testkit::brute_force(tree.triangles(), ray);
+    // Brute force: the same float test and tie-break as every variant's intersector, on
+    // a proven superset of the triangles it can accept (docs/verification.md 2.2).
+    brute_closest_ = tree.candidates().closest(ray);
 }
 
 RayContext::~RayContext() = default;
@@ -256,12 +259,12 @@ struct Judge {
         if (!mask.has(Property::SC)) return;
         tally.check(Property::SC);
         const oracle::Segment s = memo.segment(t_stop);
-        const Interval need = oracle::box_parameters(s, tree.tree().bounds);
+        const ParamInterval need = oracle::parameter_interval(s, tree.tree().bounds);
         if (need.empty) return;
         // A variant that walks no tree and tests every primitive (brute force) covers
         // the segment in the sense that matters: nothing can be missed.
         if (q.leaves.empty() && q.stats.inner_nodes == 0 && tests_everything(q)) return;
-        std::vector<const Interval*> have;
+        std::vector<const ParamInterval*> have;
         std::vector<std::uint32_t> leaves = q.leaves;
         std::sort(leaves.begin(), leaves.end());
         leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
@@ -271,22 +274,27 @@ struct Judge {
                               where(query) + ": visited node " + std::to_string(leaf) + " is not a leaf");
                 return;
             }
-            const Interval& j = memo.cell_interval(leaf);
-            if (!j.empty && j.lo <= need.hi && j.hi >= need.lo) have.push_back(&j);
+            const ParamInterval& j = memo.cell_interval(leaf);
+            if (!j.empty && cmp(j.lo, need.hi) <= 0 && cmp(j.hi, need.lo) >= 0) have.push_back(&j);
         }
-        std::sort(have.begin(), have.end(), [](const Interval* a, const Interval* b) { return a->lo < b->lo; });
+        std::sort(have.begin(), have.end(),
+                  [&](const ParamInterval* a, const ParamInterval* b) { return cmp(a->lo, b->lo) < 0; });
         // Closed intervals: [a, c] and [c, b] cover [a, b]. reach is covered once some
         // interval contained it.
-        Rational reach = need.lo;
+        Param reach = need.lo;
         bool covered = false;
-        for (const Interval* j : have) {
-            if (j->lo > reach) return gap(q, reach, j->lo, covered, true, query);
+        for (const ParamInterval* j : have) {
+            if (cmp(j->lo, reach) > 0) return gap(q, exact(reach), exact(j->lo), covered, true, query);
             covered = true;
-            if (j->hi > reach) reach = j->hi;
-            if (reach >= need.hi) return;
+            if (cmp(j->hi, reach) > 0) reach = j->hi;
+            if (cmp(reach, need.hi) >= 0) return;
         }
-        if (!covered || reach < need.hi) gap(q, reach, need.hi, covered, false, query);
+        if (!covered || cmp(reach, need.hi) < 0) gap(q, exact(reach), exact(need.hi), covered, false, query);
     }
+
+    // Parameters of the ray compared exactly (filtered: docs/verification.md 2.1).
+    int cmp(const Param& a, const Param& b) const { return compare(a, b, memo.line(), oracle::Arithmetic::filtered); }
+    Rational exact(const Param& p) const { return p.exact(memo.line()); }
 
     // Linear in the number of tests: a brute-force run on a real mesh hands every one of
     // its ~10^6 triangles over, twice per ray, and sorting those dominated `kdtrav verify`.

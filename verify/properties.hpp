@@ -37,6 +37,7 @@
 #include <tuple>
 #include <vector>
 
+#include "candidates.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"
 
@@ -175,6 +176,8 @@ public:
     const TreeView& tree() const { return tree_; }
     const Box& cell(std::uint32_t node) const { return cells_[node]; }
     bool references(std::uint32_t leaf, std::uint32_t prim) const;
+    // D's reference answers come from here, not from a pass over every triangle.
+    const CandidateSet& candidates() const { return candidates_; }
 
     // RC: every leaf references every triangle that touches its closed cell. Each
     // triangle is pushed down the tree to the leaves whose cells its bounding box
@@ -187,9 +190,11 @@ private:
     TreeView tree_;
     std::vector<Box> cells_;
     std::vector<std::vector<std::uint32_t>> sorted_refs_;  // by node index (leaves only)
+    CandidateSet candidates_;
 };
 
-// Per-ray state shared by every variant's judgement: the brute-force answers and
+// Per-ray state shared by every variant's judgement: the brute-force answer (from the
+// candidate set: the same answer as a pass over every triangle, section 2.2) and
 // memoised exact quantities (the parameter interval of each leaf cell, the triangles
 // the segment up to a given t_stop touches).
 class RayContext {

@@ -3,6 +3,8 @@
 // each CGAL TU costs 10-20 s to compile on the project's machines (TOOLCHAIN.md 2).
 #include "oracle.hpp"
 
+#include "filter.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -190,18 +192,29 @@ Interval box_parameters(const Segment& s, const Box& box) {
     return r;
 }
 
-bool touches(const Segment& s, const Box& box) { return !box_parameters(s, box).empty; }
+bool touches(const Segment& s, const Box& box, Arithmetic arithmetic) {
+    if (arithmetic == Arithmetic::filtered)
+        if (const std::optional<bool> quick = filter::touches(s, box)) return *quick;
+    return !box_parameters(s, box).empty;
+}
 
-bool touches(const Segment& s, const Triangle& tri) {
+bool touches(const Segment& s, const Triangle& tri, Arithmetic arithmetic) {
+    if (arithmetic == Arithmetic::filtered)
+        if (const std::optional<bool> quick = filter::touches(s, tri)) return *quick;
     const Shape shape = shape_of(tri);
     return std::visit([&](const auto& piece) { return piece_touches(piece, shape); }, piece_of(s));
 }
 
 std::vector<std::uint32_t> touching(const Segment& s, std::span<const Triangle> triangles,
-                                    std::span<const std::uint32_t> candidates) {
+                                    std::span<const std::uint32_t> candidates, Arithmetic arithmetic) {
     std::vector<std::uint32_t> out;
     const Piece piece = piece_of(s);
     for (const std::uint32_t i : candidates) {
+        if (arithmetic == Arithmetic::filtered)
+            if (const std::optional<bool> quick = filter::touches(s, triangles[i])) {
+                if (*quick) out.push_back(i);
+                continue;
+            }
         const Shape shape = shape_of(triangles[i]);
         if (std::visit([&](const auto& p) { return piece_touches(p, shape); }, piece)) out.push_back(i);
     }
@@ -260,7 +273,9 @@ bool touches_sat(const Triangle& tri, const Box& box) {
     return true;
 }
 
-int orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+int orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p, Arithmetic arithmetic) {
+    if (arithmetic == Arithmetic::filtered)
+        if (const std::optional<int> quick = filter::orientation(a, b, c, p)) return *quick;
     const RVec ra = rvec(a);
     const Rational s = dot(cross(sub(rvec(b), ra), sub(rvec(c), ra)), sub(rvec(p), ra));
     return s > 0 ? 1 : (s < 0 ? -1 : 0);
@@ -273,7 +288,11 @@ Rational triple(const RVec& o, const RVec& d, Vec3 a, Vec3 b) {
 int sign(const Rational& q) { return q > 0 ? 1 : (q < 0 ? -1 : 0); }
 }  // namespace
 
-int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b) { return sign(triple(rvec(o), rvec(d), a, b)); }
+int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b, Arithmetic arithmetic) {
+    if (arithmetic == Arithmetic::filtered)
+        if (const std::optional<int> quick = filter::edge_side(o, d, a, b)) return *quick;
+    return sign(triple(rvec(o), rvec(d), a, b));
+}
 
 // The crossing point is P = (w0·v0 + w1·v1 + w2·v2) / (w0 + w1 + w2) (the w are its
 // scaled barycentrics), and t = (P − o)_k / d_k on any axis with d_k != 0.

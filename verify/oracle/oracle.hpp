@@ -15,6 +15,10 @@
 // or a point. CGAL's segment/triangle code requires non-degenerate inputs, so those cases
 // are routed to segment/segment and point tests here (oracle.cpp).
 //
+// The predicates below are filtered (filter.hpp, docs/verification.md 2.1): a double
+// evaluation with a proven error bound decides first, and the exact arithmetic runs only
+// when it cannot. Arithmetic::exact skips the filter, for the cross-check.
+//
 // The interface holds no CGAL type, so that only oracle.cpp pays CGAL's compile time.
 #pragma once
 #include <array>
@@ -31,6 +35,8 @@
 namespace kdtrav::oracle {
 
 using Rational = boost::multiprecision::mpq_rational;
+
+enum class Arithmetic { filtered, exact };
 
 // The exact value of a finite float (inf and NaN have none: callers reject them first).
 Rational exact(float x);
@@ -65,15 +71,16 @@ std::array<Rational, 3> point_at(Vec3 o, Vec3 d, float t);
 Interval box_parameters(const Segment& s, const Box& box);
 
 // Whether the closed segment touches the closed box (box_parameters is not empty).
-bool touches(const Segment& s, const Box& box);
+bool touches(const Segment& s, const Box& box, Arithmetic arithmetic = Arithmetic::filtered);
 
 // Whether the closed segment and the closed triangle (degenerate ones included) share a
 // point. CGAL EPECK.
-bool touches(const Segment& s, const Triangle& tri);
+bool touches(const Segment& s, const Triangle& tri, Arithmetic arithmetic = Arithmetic::filtered);
 
 // The triangles among `candidates` that the segment touches (the segment is built once).
 std::vector<std::uint32_t> touching(const Segment& s, std::span<const Triangle> triangles,
-                                    std::span<const std::uint32_t> candidates);
+                                    std::span<const std::uint32_t> candidates,
+                                    Arithmetic arithmetic = Arithmetic::filtered);
 
 // The smallest t in [tmin, t_stop] with o + t·d in the triangle, if any. CGAL EPECK.
 std::optional<Rational> first_contact(const Segment& s, const Triangle& tri);
@@ -90,12 +97,12 @@ bool touches_sat(const Triangle& tri, const Box& box);
 // Exact sign of ((b - a) x (c - a)) . (p - a): +1 when p lies on the side the normal of
 // the counter-clockwise triangle a, b, c points to, -1 on the other side, 0 on its plane
 // (or when a, b, c are collinear). Boost rationals.
-int orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
+int orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p, Arithmetic arithmetic = Arithmetic::filtered);
 
 // The triangle test's predicate (triangle.hpp), exactly: the sign of the triple product
 // d · ((a − o) × (b − o)), the side of the line o + t·d on which the edge a -> b passes.
 // Boost rationals.
-int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b);
+int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b, Arithmetic arithmetic = Arithmetic::filtered);
 
 // Whether the line o + t·d crosses the closed triangle transversally: the three edge
 // sides all >= 0 or all <= 0 and not all zero. A line in the triangle's plane, and any

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+// The oracle's filters (docs/verification.md, section 2.1): each exact decision is first
+// tried in double arithmetic with a proven error bound, as CGAL's filtered kernels do,
+// and goes to exact rationals or CGAL only when the bound cannot decide. A filter
+// answers std::nullopt for "cannot decide"; whenever it answers, the answer is the exact
+// one. All inputs are floats, so every difference of two inputs is exact or rounded
+// once in double, and no intermediate can overflow or underflow double (section 2.1).
+//
+// `bound_scale` multiplies each proven error bound. It is 1 everywhere but in the teeth
+// of the cross-check (verify/oracle/test_filter.cpp), which cuts it and must see wrong
+// decisions.
+#pragma once
+#include <optional>
+
+#include "kdtrav/box.hpp"
+#include "kdtrav/triangle.hpp"
+
+namespace kdtrav::oracle {
+
+struct Segment;
+
+namespace filter {
+
+// The sign of d · ((a − o) × (b − o)) (oracle::edge_side).
+std::optional<int> edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b, double bound_scale = 1.0);
+
+// The sign of ((b − a) × (c − a)) · (p − a) (oracle::orientation).
+std::optional<int> orientation(Vec3 a, Vec3 b, Vec3 c, Vec3 p, double bound_scale = 1.0);
+
+// Whether the closed segment touches the closed box (oracle::touches(Segment, Box)).
+std::optional<bool> touches(const Segment& s, const Box& box, double bound_scale = 1.0);
+
+// False when the closed segment certainly misses the closed triangle (degenerate ones
+// included): the boxes of the two are apart, or two edge sides have certain opposite
+// signs. Never answers true: a contact is left to CGAL (whose own filter is there).
+std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale = 1.0);
+
+}  // namespace filter
+}  // namespace kdtrav::oracle
