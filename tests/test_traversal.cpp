@@ -10,6 +10,8 @@
 // outside the segment), and each one must be investigated, not absorbed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -526,6 +528,95 @@ TEST(TriangleTest, Regression_HitDistanceUnderflowsAt1e_19) {
     const TriangleHit h = intersect(TrianglePrecomputed(ray), wall, ray.tmin, ray.tmax);
     ASSERT_TRUE(h.hit);
     EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << hex(h.t);
+}
+
+// A float sign * m * 2^e with a random 24-bit mantissa m in [1, 2) and e in [lo, hi]; for
+// e < -126 the value is a subnormal (the mantissa rounded to its grid by ldexp).
+float random_float(testkit::Rng& rng, int lo, int hi) {
+    const float m = 1.0f + static_cast<float>(rng.below(1u << 23)) * 0x1p-23f;
+    const float x = std::ldexp(m, rng.between(lo, hi));
+    return rng.chance(50) ? -x : x;
+}
+
+// The widened split distance (detail/float_bounds.hpp, docs/robustness.md section 2)
+// contains the exact (plane - org) / dir. Exact reference in x87 long double (64-bit
+// mantissa): plane and org are drawn within 2^38 of each other's magnitude, so plane - org
+// is exact there, and t_lo * dir is a product of two floats, exact too. The draws cover
+// the fast reciprocal and the division (tiny, subnormal, huge components), split distances
+// that underflow to subnormals (plane - org tiny, dir huge) and that overflow to infinity
+// (dir tiny), and planes through the origin. Cutting the relative widening to 2^-23 with no
+// absolute part (the planted bug of the commit that added this test) fails here.
+TEST(SplitDistance, WideningContainsTheExactDistance) {
+    static_assert(std::numeric_limits<long double>::digits >= 64, "needs x87 extended precision");
+    testkit::Rng rng(11);
+    const int n = 2000000;
+    int underflows = 0, overflows = 0;
+    for (int i = 0; i < n; ++i) {
+        const int e_org = rng.between(-149, 99);
+        const float org = rng.chance(5) ? 0.0f : random_float(rng, e_org, e_org);
+        const int e_plane = std::clamp(e_org + rng.between(-38, 38), -126, 99);
+        const float plane = rng.chance(3) ? org : random_float(rng, e_plane, e_plane);
+        const int regime = rng.between(0, 3);  // fast, tiny, subnormal, huge component
+        const float dir = regime == 0   ? random_float(rng, -100, 99)
+                          : regime == 1 ? random_float(rng, -126, -101)
+                          : regime == 2 ? random_float(rng, -149, -127)
+                                        : random_float(rng, 100, 127);
+        const RayPrecomputed pre(Ray{{org, 0.0f, 0.0f}, {dir, 1.0f, 1.0f}});
+        const float t = pre.distance_to_plane(0, plane);
+        const TInterval w = widen_split_distance(t);
+        const long double x = static_cast<long double>(plane) - static_cast<long double>(org);  // exact
+        const long double lo = static_cast<long double>(w.lo) * dir, hi = static_cast<long double>(w.hi) * dir;
+        underflows += t != 0.0f && std::abs(t) < std::numeric_limits<float>::min();
+        overflows += std::abs(t) == kInf;
+        ASSERT_TRUE(dir > 0 ? (lo <= x && x <= hi) : (hi <= x && x <= lo))
+            << "org=" << hex(org) << " plane=" << hex(plane) << " dir=" << hex(dir) << ": t=" << hex(t) << " in ["
+            << hex(w.lo) << ", " << hex(w.hi) << "]";
+    }
+    EXPECT_GT(underflows, n / 100) << "draws should reach subnormal split distances";
+    EXPECT_GT(overflows, n / 100) << "draws should reach overflowing split distances";
+}
+
+// The special values keep the classification of detail/split_crossing.hpp: NaN at both
+// ends; +inf (dir == 0 with the plane ahead, or an overflow) a finite lower end within
+// 2^-20 of FLT_MAX, so that only a segment reaching that far visits the far side; -inf the
+// mirror image; no NaN from a number however large.
+TEST(SplitDistance, SpecialValues) {
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN(), max = std::numeric_limits<float>::max();
+    const TInterval n = widen_split_distance(nan);
+    EXPECT_TRUE(n.lo != n.lo && n.hi != n.hi);
+    const TInterval p = widen_split_distance(kInf), m = widen_split_distance(-kInf);
+    EXPECT_TRUE(p.lo < max && p.lo >= max * (1.0f - 0x1p-20f) && p.hi == kInf) << hex(p.lo);
+    EXPECT_TRUE(m.lo == -kInf && m.hi == -p.lo) << hex(m.hi);
+    for (const float t : {max, -max, 0.0f, -0.0f, 0x1p-149f, -0x1p-149f}) {
+        const TInterval w = widen_split_distance(t);
+        EXPECT_TRUE(w.lo <= t && t <= w.hi && w.lo == w.lo && w.hi == w.hi) << hex(t);
+    }
+    EXPECT_EQ(widen_split_distance(max).hi, kInf);
+    EXPECT_EQ(widen_split_distance(-max).lo, -kInf);
+    EXPECT_TRUE(widen_split_distance(0.0f).lo < 0.0f && widen_split_distance(0.0f).hi > 0.0f);
+}
+
+// TwoValueEntries recovers an entry distance from an exit: widen_down(t_hi, kRecoverEntry)
+// must not exceed t_lo for any number t, and widen_down must be nondecreasing
+// (detail/stack_entries.hpp). Every float of many binades near the ends of the range,
+// subnormals, zeros and infinities included, and random ones in between.
+TEST(SplitDistance, RecoveredEntryIsNoLaterThanTheLowerEnd) {
+    std::vector<float> ts{0.0f, -0.0f, kInf, -kInf};
+    for (std::uint32_t b = 0; b < 1u << 16; ++b) {  // the smallest subnormals and the largest floats
+        ts.push_back(std::bit_cast<float>(b));
+        ts.push_back(std::bit_cast<float>(0x7F7FFFFFu - b));
+    }
+    testkit::Rng rng(12);
+    for (int i = 0; i < 1000000; ++i) ts.push_back(std::bit_cast<float>(rng.bits() & 0x7FFFFFFFu));
+    const std::size_t positives = ts.size();
+    for (std::size_t i = 0; i < positives; ++i) ts.push_back(-ts[i]);
+    for (const float t : ts) {
+        if (t != t) continue;
+        const TInterval w = widen_split_distance(t);
+        ASSERT_LE(widen_down(w.hi, kRecoverEntry), w.lo) << "t=" << hex(t);
+        const float next = std::nextafter(t, kInf);
+        ASSERT_LE(widen_down(t, kRecoverEntry), widen_down(next, kRecoverEntry)) << "t=" << hex(t);
+    }
 }
 
 // detail::certain_sign, the float filter's 2x2 determinant, returns the exact sign of

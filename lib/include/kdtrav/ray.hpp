@@ -45,7 +45,7 @@ constexpr Status check_ray(const Ray& r) { return is_well_formed(r) ? Status::ok
 // - the division (plane - org[a]) / dir[a] for any other nonzero component (tiny,
 //   subnormal, huge): two roundings instead of three. inv_dir is NaN there, so the fast
 //   formula yields NaN and distance_to_plane() divides instead: the common case pays one
-//   test of a NaN, which widen_split_distance() makes anyway.
+//   test of a NaN, a branch that is always taken the same way.
 // An origin coordinate beyond kMaxCoordinate makes both NaN: that axis cannot be bounded,
 // and a NaN split distance makes every variant visit both children with the unclipped
 // interval, which is slow but never misses.

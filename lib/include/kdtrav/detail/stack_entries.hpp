@@ -67,12 +67,13 @@ public:
 // popped, the last leaf L visited lies in that near subtree. Exit distances only shrink on
 // the way down (near child: min(t1, t_hi); far child and popped entries: the pusher's t1),
 // so L's exit <= N's near_t1 = min(t1, t_hi), where [t_lo, t_hi] is the widened split
-// distance (detail/split_crossing.hpp). t_hi and t_lo are 2 * kSplitDistanceUlps apart in the
-// ordered-bits sense (both step from the same computed t; a clamp at +-inf only brings them
-// closer), so
-//     step_down(exit of L, 2 * kSplitDistanceUlps) <= step_down(t_hi, 2 * 8) <= t_lo <= far_t0,
+// distance (detail/split_crossing.hpp). The recovery widening kRecoverEntry (four times the
+// split distance's, detail/float_bounds.hpp) is nondecreasing and satisfies
+// widen_down(t_hi, kRecoverEntry) <= t_lo for every number t (docs/robustness.md section 2), so
+//     widen_down(exit of L, kRecoverEntry) <= widen_down(t_hi, kRecoverEntry) <= t_lo <= far_t0,
 // i.e. the recovered entry distance is never later than the three-value one: the far
-// child's interval can only grow, by at most 16 ulps, and segment coverage (SC, docs/contract.md) holds.
+// child's interval can only grow (by about 2^-19 |t|), and segment coverage (SC,
+// docs/contract.md) holds.
 //
 // The argument needs the split distance to be a number. When it is NaN (a ray lying in the
 // plane, an origin beyond kMaxCoordinate) cross_split leaves both children with the parent's whole
@@ -107,7 +108,7 @@ public:
     constexpr void leaf_exit(float t1) { last_exit_ = t1; }
     constexpr float entry_distance(const Entry& e) const {
         if (e.word & kRestartFromRoot) return root_t0_;
-        const float t = step_down(last_exit_, 2 * kSplitDistanceUlps);
+        const float t = widen_down(last_exit_, kRecoverEntry);
         return t > root_t0_ ? t : root_t0_;
     }
     static constexpr float exit_distance(const Entry& e) { return e.t1; }

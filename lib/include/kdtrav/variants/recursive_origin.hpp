@@ -17,7 +17,7 @@
 // - the origin exactly on the plane (embedded origin, the case Havran et al. 1997 showed
 //   breaks naive origin classification because the origin belongs to both closed cells):
 //   with dir[a] != 0 the exact split distance is 0 and cross_split computes t = +-0, so the
-//   child behind the ray (near) is visited iff t0 <= t_hi (8 subnormal ulps above 0, i.e.
+//   child behind the ray (near) is visited iff t0 <= t_hi (2^-126 above 0, i.e.
 //   when the segment starts on the plane) and the child in front always; with dir[a] == +-0
 //   the ray lies in the plane, t = 0 * inf = NaN, and both children get the whole interval.
 // No interval logic is repeated here. The sign test only removes visits that cross_split
