@@ -544,8 +544,8 @@ float random_float(testkit::Rng& rng, int lo, int hi) {
 // is exact there, and t_lo * dir is a product of two floats, exact too. The draws cover
 // the fast reciprocal and the division (tiny, subnormal, huge components), split distances
 // that underflow to subnormals (plane - org tiny, dir huge) and that overflow to infinity
-// (dir tiny), and planes through the origin. Cutting the relative widening to 2^-23 with no
-// absolute part (the planted bug of the commit that added this test) fails here.
+// (dir tiny), and planes through the origin. Cutting the relative widening to 2^-24 (k/8), or dropping the
+// absolute part (the planted bugs of the commit that added this test), fails here.
 TEST(SplitDistance, WideningContainsTheExactDistance) {
     static_assert(std::numeric_limits<long double>::digits >= 64, "needs x87 extended precision");
     testkit::Rng rng(11);
@@ -578,7 +578,7 @@ TEST(SplitDistance, WideningContainsTheExactDistance) {
 
 // The special values keep the classification of detail/split_crossing.hpp: NaN at both
 // ends; +inf (dir == 0 with the plane ahead, or an overflow) a finite lower end within
-// 2^-20 of FLT_MAX, so that only a segment reaching that far visits the far side; -inf the
+// 2^-20 of FLT_MAX (8 ulps below it), so that only a segment reaching that far visits the far side; -inf the
 // mirror image; no NaN from a number however large.
 TEST(SplitDistance, SpecialValues) {
     constexpr float nan = std::numeric_limits<float>::quiet_NaN(), max = std::numeric_limits<float>::max();

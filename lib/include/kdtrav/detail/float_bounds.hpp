@@ -33,14 +33,16 @@ struct Widening {
 // How far the computed split distance t = fl(fl(plane - org) * fl(1/d)) (or fl(fl(plane -
 // org) / d)) may lie from the exact (plane - org) / d: |t - t*| <= (gamma(3)|t| + 2^-150) /
 // (1 - gamma(3)), gamma(3) ~ 3u, which the widening covers with its own roundings: the
-// relative part 2^-20 = 16u leaves a factor 4 of margin, 2^-126 is far above 2^-149
+// relative part 2^-21 = 8u leaves a factor 2 of margin, 2^-126 is far above 2^-149
 // (robustness.md section 2 has the inequalities, and the overflow and infinite cases).
-inline constexpr Widening kSplitDistance{0x1p-20f, 0x1p-126f};
+// 2^-21 |t| is at most the 8 ulps the traversal used before, so no interval got wider
+// (but within 2^-126 of 0).
+inline constexpr Widening kSplitDistance{0x1p-21f, 0x1p-126f};
 
 // The widening that recovers an entry distance from an exit distance (TwoValueEntries):
 // widen_down(widen_up(t, kSplitDistance), kRecoverEntry) <= widen_down(t, kSplitDistance)
 // for every number t (robustness.md section 2).
-inline constexpr Widening kRecoverEntry{0x1p-18f, 0x1p-124f};
+inline constexpr Widening kRecoverEntry{0x1p-19f, 0x1p-124f};
 
 // +-inf becomes +-FLT_MAX (the bit pattern one below), so that the lower end of a
 // parameter that overflowed is finite (its exact value may be just below FLT_MAX); NaN and

@@ -72,7 +72,7 @@ public:
 // widen_down(t_hi, kRecoverEntry) <= t_lo for every number t (docs/robustness.md section 2), so
 //     widen_down(exit of L, kRecoverEntry) <= widen_down(t_hi, kRecoverEntry) <= t_lo <= far_t0,
 // i.e. the recovered entry distance is never later than the three-value one: the far
-// child's interval can only grow (by about 2^-19 |t|), and segment coverage (SC,
+// child's interval can only grow (by about 2^-20 |t|), and segment coverage (SC,
 // docs/contract.md) holds.
 //
 // The argument needs the split distance to be a number. When it is NaN (a ray lying in the

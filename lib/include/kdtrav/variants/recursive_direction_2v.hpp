@@ -6,7 +6,7 @@
 //
 // Memory per ray: tree.depth entries of 8 bytes instead of 12. Step bound: nodes.size()
 // (detail/stack_traversal.hpp). Visits the nodes recursive-direction visits, plus, rarely, a few where
-// the recovered entry distance (about 2^-19 |t| earlier) lets a popped subtree's near side in.
+// the recovered entry distance (about 2^-20 |t| earlier) lets a popped subtree's near side in.
 #pragma once
 #include "kdtrav/detail/stack_traversal.hpp"
 
