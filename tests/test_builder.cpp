@@ -277,6 +277,55 @@ TEST(Builder, TooSmallArenaIsReportedWithTheBytesNeeded) {
         }
 }
 
+// compact() copies a finished tree into memory of exactly compact_bytes() (the build's
+// bytes_used): the same nodes and references bit for bit, a view that validates and points
+// only into the new memory, nothing written beyond it; one byte short, or a misaligned start
+// without the 7 bytes of slack, is arena_too_small with nothing written.
+TEST(Builder, CompactMovesATreeIntoExactlyItsSize) {
+    for (const NamedScene& s : testkit::standard_scenes())
+        for (const SplitMethod method : {SplitMethod::sweep, SplitMethod::binned}) {
+            BuildConfig config;
+            config.method = method;
+            const TestTree t = testkit::build_test_tree(s.triangles, config);
+            ASSERT_EQ(t.result.status, Status::ok) << s.name;
+            const TreeView& tree = t.result.tree;
+            const std::size_t need = compact_bytes(tree);
+            ASSERT_EQ(need, t.result.bytes_used) << s.name;
+            constexpr std::size_t kGuard = 64;
+            std::vector<std::uint64_t> storage((need + 8 + kGuard) / 8 + 1);
+            auto* base = reinterpret_cast<std::byte*>(storage.data());
+            const auto untouched = [&](const std::byte* from) {
+                return std::all_of(from, static_cast<const std::byte*>(base + storage.size() * 8),
+                                   [](std::byte b) { return b == std::byte{0xA5}; });
+            };
+            std::memset(base, 0xA5, storage.size() * 8);
+            EXPECT_EQ(compact(tree, {base, need - 1}).status, Status::arena_too_small) << s.name;
+            EXPECT_EQ(compact(tree, {base + 1, need + 6}).status, Status::arena_too_small) << s.name;
+            EXPECT_EQ(compact(tree, {base, need - 1}).bytes_needed, need) << s.name;
+            EXPECT_TRUE(untouched(base)) << s.name << ": a refused compact wrote";
+            for (const std::size_t offset : {std::size_t{0}, std::size_t{1}}) {
+                std::memset(base, 0xA5, storage.size() * 8);
+                const CompactResult c = compact(tree, {base + offset, need + 7 * offset});
+                ASSERT_EQ(c.status, Status::ok) << s.name;
+                ASSERT_EQ(validate_tree(c.tree), Status::ok) << s.name;
+                const auto* first = reinterpret_cast<const std::byte*>(c.tree.nodes.data());
+                const auto* last =
+                    reinterpret_cast<const std::byte*>(c.tree.references.data() + c.tree.references.size());
+                EXPECT_GE(first, base + offset) << s.name;
+                EXPECT_EQ(last - first, static_cast<std::ptrdiff_t>(need)) << s.name;
+                EXPECT_TRUE(untouched(base + offset + need + 7 * offset))
+                    << s.name << ": compact wrote beyond its memory";
+                ASSERT_EQ(c.tree.nodes.size(), tree.nodes.size());
+                ASSERT_EQ(c.tree.references.size(), tree.references.size());
+                EXPECT_EQ(std::memcmp(c.tree.nodes.data(), tree.nodes.data(), sizeof(Node) * tree.nodes.size()), 0);
+                EXPECT_TRUE(std::equal(tree.references.begin(), tree.references.end(), c.tree.references.begin()));
+                EXPECT_EQ(c.tree.depth, tree.depth);
+                EXPECT_EQ(c.tree.primitive_count, tree.primitive_count);
+                EXPECT_TRUE(c.tree.bounds.lo == tree.bounds.lo && c.tree.bounds.hi == tree.bounds.hi);
+            }
+        }
+}
+
 TEST(Builder, RequiredBytesGrowsWithTheReferenceBudget) {
     BuildConfig small, large;
     small.reference_budget = 1.0f;

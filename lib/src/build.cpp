@@ -4,6 +4,8 @@
 // (exact SAH) and binned.cpp (binned SAH).
 #include "kdtrav/build.hpp"
 
+#include <cstring>
+
 #include "binned.hpp"
 #include "clip.hpp"
 #include "event_sweep.hpp"
@@ -145,6 +147,31 @@ BuildResult build(const IndexedMesh& mesh, std::span<std::byte> arena, const Bui
             if (v >= mesh.vertices.size())
                 return failed(Status::invalid_triangle, i, InvalidTriangle::index_out_of_range);
     return build_from(mesh, arena, config);
+}
+
+std::size_t compact_bytes(const TreeView& tree) {
+    return sizeof(Node) * tree.nodes.size() + sizeof(std::uint32_t) * tree.references.size();
+}
+
+CompactResult compact(const TreeView& tree, std::span<std::byte> memory) {
+    CompactResult result;
+    result.bytes_needed = compact_bytes(tree);
+    Carver carver(detail::align8(memory));
+    Node* nodes = carver.take<Node>(tree.nodes.size());
+    auto* refs = carver.take<std::uint32_t>(tree.references.size());
+    if (!carver.fits()) {
+        result.status = Status::arena_too_small;
+        return result;
+    }
+    // Nodes are 8 bytes and references 4: the references follow the nodes with no padding,
+    // so the copy takes exactly compact_bytes().
+    if (!tree.nodes.empty()) std::memcpy(nodes, tree.nodes.data(), sizeof(Node) * tree.nodes.size());
+    if (!tree.references.empty())
+        std::memcpy(refs, tree.references.data(), sizeof(std::uint32_t) * tree.references.size());
+    result.tree = tree;
+    result.tree.nodes = {nodes, tree.nodes.size()};
+    result.tree.references = {refs, tree.references.size()};
+    return result;
 }
 
 }  // namespace kdtrav

@@ -76,4 +76,22 @@ BuildResult build(std::span<const Triangle> triangles, std::span<std::byte> aren
 // mesh.triangles[i]. Every index is checked first (InvalidTriangle::index_out_of_range).
 BuildResult build(const IndexedMesh& mesh, std::span<std::byte> arena, const BuildConfig& config = {});
 
+// Moving a finished tree into memory of exactly its size, so that the build arena (which
+// required_bytes() sizes for the worst case) can be released or reused.
+struct CompactResult {
+    Status status = Status::ok;
+    std::size_t bytes_needed = 0;  // compact_bytes(tree), with ok and with arena_too_small
+    TreeView tree;                 // empty unless status == ok
+};
+
+// Bytes a tree's nodes and references occupy, nodes first: BuildResult::bytes_used of the
+// build that made it.
+std::size_t compact_bytes(const TreeView& tree);
+
+// Copies `tree` (nodes, then references) to the start of `memory` and returns the view of the
+// copy. `memory` must not overlap the tree. Starting on an 8-byte boundary it needs exactly
+// compact_bytes(tree) bytes, otherwise up to 7 more; Status::arena_too_small when short
+// (nothing is written then).
+CompactResult compact(const TreeView& tree, std::span<std::byte> memory);
+
 }  // namespace kdtrav
