@@ -135,5 +135,31 @@ TEST(Regression, WatertightLargeBoxSmallDirection) {  // coordinates 2^31, direc
     expect_watertight(closed_box({-s, -s, -s}, {s, s, s}), Ray{{0, 0, 0}, {0x1p-40f, 0, 0x1p-40f}, 0.0f, kInf});
 }
 
+// Found by mutation testing (verify/mutants.tsv: sweep-at-plane). The sweep splits one ulp
+// off an event wherever a float lies between neighbouring events, so no other scene here
+// makes it split exactly at an event, where triangles touching the plane must go to both
+// children. Here the events x = 1 and x = next_up(1) are adjacent floats: every left
+// triangle ends at 1 and only two right ones start at next_up(1), so the cheapest plane is
+// next_up(1) itself, and the two triangles starting on it touch the left child's cell.
+TEST(Regression, SweepSplitExactlyAtAnEvent) {
+    const float p = std::nextafter(1.0f, 2.0f);
+    std::vector<Triangle> triangles;
+    for (int i = 0; i < 24; ++i) {
+        const float y = 0.125f * static_cast<float>(i % 6), z = 0.125f * static_cast<float>(i / 6);
+        triangles.push_back({{0.0f, y, z}, {1.0f, y + 0.0625f, z}, {0.5f, y, z + 0.0625f}});  // ends at x = 1
+        const float x0 = i < 2 ? p : 1.5f;  // two start exactly at next_up(1)
+        triangles.push_back({{x0, y, z}, {2.0f, y + 0.0625f, z}, {1.75f, y, z + 0.0625f}});
+    }
+    const Checker<Variants> checker(triangles);
+    ASSERT_TRUE(checker.built()) << checker.build_error();
+    const Node root = checker.scene().tree().nodes[0];
+    ASSERT_FALSE(root.is_leaf());
+    EXPECT_EQ(root.axis(), 0);
+    EXPECT_EQ(root.split(), p) << "the scene no longer makes the sweep split at the event x = next_up(1)";
+    Tally tally;
+    checker.check_tree(tally);
+    EXPECT_TRUE(tally.ok()) << tally.summary();
+}
+
 }  // namespace
 }  // namespace kdtrav::verify
