@@ -7,20 +7,13 @@
 #include <cmath>
 
 #include "kdtrav/leaf_intersector.hpp"
+#include "mesh.hpp"
 #include "testkit/reference.hpp"
 
 namespace kdtrav::verify {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 4;
-
-Box triangle_box(const Triangle& t) {
-    Box b;
-    b.extend(t.v0);
-    b.extend(t.v1);
-    b.extend(t.v2);
-    return b;
-}
 
 // The ray's line in the float test's sheared frame: the exact projection along d of a
 // point p onto the plane spanned by axes kx and ky is
@@ -64,7 +57,7 @@ CandidateSet::CandidateSet(std::span<const Triangle> triangles, double bound_sca
     std::vector<Box> boxes(triangles.size());
     order_.resize(triangles.size());
     for (std::uint32_t i = 0; i < triangles.size(); ++i) {
-        boxes[i] = triangle_box(triangles[i]);
+        boxes[i] = support::bounds_of(triangles[i]);
         order_[i] = i;
     }
     nodes_.reserve(2 * triangles.size() / kLeafSize + 1);
@@ -136,7 +129,7 @@ bool CandidateSet::candidates(const Ray& ray, std::vector<std::uint32_t>& out) c
             continue;
         }
         for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-            if (line.may_meet(triangle_box(triangles_[order_[i]]))) out.push_back(order_[i]);
+            if (line.may_meet(support::bounds_of(triangles_[order_[i]]))) out.push_back(order_[i]);
     }
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
     return true;
