@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
+#include <utility>
 
 #include "oracle/oracle.hpp"
 #include "oracle/parameters.hpp"
@@ -242,6 +244,23 @@ struct Judge {
         }
     }
 
+    // tmin = tmax = +inf is a well-formed ray (ray.hpp) whose exact segment holds no point:
+    // SC and PC have nothing to cover, and the one right answer of either query is brute
+    // force's, a miss at tmax (D for closest-hit, AH for any-hit). The oracle's segment
+    // questions need a finite tmin, so they are not asked.
+    void empty_segment() {
+        const std::pair<const QueryRecord*, Property> queries[] = {{&run.closest, Property::D},
+                                                                   {&run.any, Property::AH}};
+        for (const auto& [q, property] : queries) {
+            if (!mask.has(property)) continue;
+            tally.check(property);
+            if (q->hit.found() || !same_bits(q->hit.t, ray().tmax))
+                tally.violate(property, run.name,
+                              where(q == &run.closest ? "closest" : "any") +
+                                  ": the segment [+inf, +inf] holds no point, but the answer is " + describe(q->hit));
+        }
+    }
+
     void termination(const QueryRecord& q, const char* query) {
         if (!mask.has(Property::T)) return;
         tally.check(Property::T);
@@ -406,6 +425,7 @@ struct Judge {
         termination(run.closest, "closest");
         termination(run.any, "any");
         if (run.closest.aborted || run.any.aborted) return;
+        if (ray().tmin == std::numeric_limits<float>::infinity()) return empty_segment();
         const float t_stop = run.closest.hit.found() ? run.closest.hit.t : ray().tmax;
         coverage(run.closest, t_stop, "closest");
         primitives(run.closest, t_stop, "closest");
