@@ -11,18 +11,14 @@
 namespace kdtrav::verify {
 namespace {
 
+using oracle::cross;
+using oracle::dot;
 using oracle::exact;
 using oracle::Rational;
-using Point = std::array<Rational, 3>;
+using oracle::sub;
+using Point = oracle::RVec;
 
 constexpr double kU = 0x1p-24;  // binary32 unit roundoff
-
-Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Rational dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point cross(const Point& a, const Point& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Point exact_point(Vec3 v) { return {exact(v[0]), exact(v[1]), exact(v[2])}; }
 
 // A double no smaller than the nonnegative rational q (conversion rounds to nearest).
 double upper(const Rational& q) { return q.convert_to<double>() * (1.0 + 0x1p-50); }
@@ -44,10 +40,10 @@ double max_abs_offset(const std::array<Point, 3>& v, const Point& o) {
 // o + t·d lies within 10uM + 4uL of the plane, and the barycentric point within
 // 10uM + 3uE + 4uL of o + t·d. A tiny absolute term covers products near underflow.
 HitAccuracy check_hit_accuracy(const Ray& ray, const Triangle& tri, const Hit& hit) {
-    const std::array<Point, 3> v{exact_point(tri.v0), exact_point(tri.v1), exact_point(tri.v2)};
-    const Point o = exact_point(ray.org), d = exact_point(ray.dir);
+    const std::array<Point, 3> v{oracle::rvec(tri.v0), oracle::rvec(tri.v1), oracle::rvec(tri.v2)};
+    const Point o = oracle::rvec(ray.org), d = oracle::rvec(ray.dir);
     const Rational t = exact(hit.t), bu = exact(hit.u), bv = exact(hit.v);
-    const Point p{o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+    const Point p = oracle::point_at(ray.org, ray.dir, hit.t);
 
     const double m = max_abs_offset(v, o);
     const double l = upper(abs(t)) * length(d);

@@ -134,15 +134,14 @@ std::optional<Rational> piece_contact(const Linear& l, const Shape& shape, const
 
 C3 cuboid(const Box& b) { return C3(point(b.lo), point(b.hi)); }
 
-using RVec = std::array<Rational, 3>;
+}  // namespace
+
 RVec rvec(Vec3 v) { return {exact(v[0]), exact(v[1]), exact(v[2])}; }
 RVec sub(const RVec& a, const RVec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 RVec cross(const RVec& a, const RVec& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 Rational dot(const RVec& a, const RVec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-}  // namespace
 
 Rational exact(float x) { return Rational(static_cast<double>(x)); }
 
@@ -163,7 +162,7 @@ bool well_formed(const Segment& s) {
     return std::isfinite(s.t_stop) || s.unbounded();
 }
 
-std::array<Rational, 3> point_at(Vec3 o, Vec3 d, float t) {
+RVec point_at(Vec3 o, Vec3 d, float t) {
     const Rational q = exact(t);
     return {exact(o[0]) + q * exact(d[0]), exact(o[1]) + q * exact(d[1]), exact(o[2]) + q * exact(d[2])};
 }

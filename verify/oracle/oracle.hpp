@@ -63,8 +63,15 @@ struct Segment {
 // direction, d != 0, finite tmin, 0 <= tmin <= t_stop, t_stop finite or +inf).
 bool well_formed(const Segment& s);
 
+// Exact vectors: a float vector's value, and the operations the predicates below use.
+using RVec = std::array<Rational, 3>;
+RVec rvec(Vec3 v);
+RVec sub(const RVec& a, const RVec& b);
+RVec cross(const RVec& a, const RVec& b);
+Rational dot(const RVec& a, const RVec& b);
+
 // The exact point o + t·d (t finite).
-std::array<Rational, 3> point_at(Vec3 o, Vec3 d, float t);
+RVec point_at(Vec3 o, Vec3 d, float t);
 
 // All parameters t in [tmin, t_stop] with o + t·d in the closed box. Flat boxes
 // (lo[a] == hi[a]) are boxes; an empty box (lo > hi) gives an empty interval.
