@@ -55,6 +55,18 @@ if(KDTRAV_FUZZ)
     endif()
   endforeach()
   target_link_options(kdtrav INTERFACE ${_kdtrav_sanitize})
+  # The judge (the oracle, the property checks, the test kit) is sanitized but gives the
+  # engine no coverage features: CGAL's and the checks' branches would drown the code under
+  # test's (about 33,000 features per input, most of an execution spent in libFuzzer's
+  # feature bookkeeping: docs/verification.md, "Fuzzing"). The ignorelist, not a missing
+  # -fsanitize=fuzzer-no-link, so that it holds under OSS-Fuzz's global CXXFLAGS too; it is
+  # unused where the environment instruments nothing (a coverage build).
+  foreach(lib kdtrav_testkit kdtrav_oracle kdtrav_verify)
+    if(TARGET ${lib})
+      target_compile_options(${lib} PRIVATE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/judge.ignorelist
+                                            -Wno-unused-command-line-argument)
+    endif()
+  endforeach()
   add_custom_target(fuzzers)
 endif()
 
