@@ -515,6 +515,37 @@ TEST(Builder, ReferenceBudgetExhaustionStillGivesACompleteTree) {
     EXPECT_FALSE(easy.result.budget_exhausted);
 }
 
+// The sweep keeps its nodes and events in one pool of required_bytes() and refuses a
+// search or a split that would not fit (event_sweep.hpp). Where that binds, the tree is
+// still complete and valid, and nothing is written outside the arena: this is what an
+// underestimate in the room checks would break. Large overlapping triangles straddle
+// nearly every plane; with a reference budget that never binds, a refused split can only
+// be the pool's.
+TEST(Builder, PoolShortageStillGivesACompleteTree) {
+    int refused = 0;
+    for (std::uint32_t seed = 0; seed < 12; ++seed)
+        for (const std::size_t n : {40u, 150u, 300u}) {
+            const std::vector<Triangle> tris = testkit::random_soup(300 + seed, n, 2.0f, 4.0f + seed);
+            BuildConfig config;
+            config.reference_budget = 64.0f;
+            config.traversal_cost = 1.0f;
+            const std::size_t need = required_bytes(tris.size(), config);
+            constexpr std::size_t kGuard = 1024;  // before and after the arena
+            std::vector<std::uint64_t> storage((need + 2 * kGuard) / 8 + 1, 0xA5A5A5A5A5A5A5A5ull);
+            auto* const first = reinterpret_cast<std::byte*>(storage.data());
+            auto* const last = first + storage.size() * 8;
+            const BuildResult r = build(tris, {first + kGuard, need}, config);
+            const std::string name = (testing::Message() << "soup " << seed << "/" << n).GetString();
+            expect_valid_build(tris, r, config, name);
+            const auto intact = [](std::byte b) { return b == std::byte{0xA5}; };
+            EXPECT_TRUE(std::all_of(first, first + kGuard, intact) && std::all_of(first + kGuard + need, last, intact))
+                << name << ": the build wrote outside its arena";
+            EXPECT_LT(r.tree.references.size(), max_references(tris.size(), config)) << name;
+            refused += r.budget_exhausted;
+        }
+    EXPECT_GT(refused, 0) << "no scene is short of pool: pick harder ones";
+}
+
 TEST(Builder, RespectsMaxDepth) {
     const std::vector<Triangle> tris = testkit::random_soup(90, 400);
     for (std::uint32_t max_depth : {1u, 2u, 5u, 9u, 64u, 65u, 1000u}) {

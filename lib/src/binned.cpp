@@ -13,7 +13,8 @@ BinnedSah::BinnedSah(MeshSource triangles, const BuildConfig& config, const Buil
     bins_ = b > kMaxBins ? kMaxBins : b;
 }
 
-void BinnedSah::carve(Carver& c) {
+void BinnedSah::carve(Carver& c, Node*& nodes) {
+    nodes = c.take<Node>(limits_.max_nodes);
     records_ = c.take<BoxedTriangle>(limits_.max_refs);
     scratch_ = c.take<BoxedTriangle>(2ull * limits_.triangles);
     counts_ = c.take<std::uint32_t>(3ull * 2 * kMaxBins);
@@ -30,8 +31,9 @@ std::uint32_t BinnedSah::bins_for(std::uint32_t n) const {
     return cap < bins_ ? static_cast<std::uint32_t>(cap < 2 ? 2 : cap) : bins_;
 }
 
-void BinnedSah::init_root() {
+std::uint32_t BinnedSah::init_root() {
     for (std::uint32_t t = 0; t < limits_.triangles; ++t) records_[t] = {t, triangle_bounds(tris_[t])};
+    return 0;
 }
 
 SplitCandidate BinnedSah::find_split(const PendingNode& node) const {

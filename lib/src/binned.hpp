@@ -23,8 +23,11 @@ class BinnedSah {
 public:
     BinnedSah(MeshSource triangles, const BuildConfig& config, const BuildLimits& limits);
 
-    void carve(Carver& c);
-    void init_root();
+    void carve(Carver& c, Node*& nodes);
+    std::uint32_t init_root();  // the root's list starts at 0
+    // The lists and the nodes have arrays of their own, sized for the worst case.
+    bool room_to_search(const PendingNode&, std::uint32_t) const { return true; }
+    bool room_to_split(const PendingNode&, const SplitCandidate&, std::uint32_t) const { return true; }
     SplitCandidate find_split(const PendingNode& node) const;
     ChildLayout divide(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                        const Box& right_cell);

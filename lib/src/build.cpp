@@ -24,8 +24,8 @@ constexpr std::size_t kMaxTriangles = std::size_t{1} << 28;
 // required_bytes() cannot disagree with build().
 template <class Primitives>
 bool carve_all(Carver& carver, detail::DriverArrays& arrays, Primitives& primitives, const BuildLimits& limits) {
+    primitives.carve(carver, arrays.nodes);
     arrays.carve(carver, limits);
-    primitives.carve(carver);
     return carver.fits();
 }
 

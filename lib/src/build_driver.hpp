@@ -5,14 +5,20 @@
 // What differs between methods, how a node's triangles are represented, how the best
 // plane is found and how they are divided, is the Primitives strategy:
 //
-//   void init_root();
+//   void carve(Carver&, Node*& nodes);                          // nodes: max_nodes, first
+//   std::uint32_t init_root();                                  // the root's base
+//   bool room_to_search(const PendingNode&, std::uint32_t reserved_nodes);
+//   bool room_to_split(const PendingNode&, const SplitCandidate&, std::uint32_t reserved_nodes);
 //   SplitCandidate find_split(const PendingNode&);            // axis < 0: none
 //   ChildLayout divide(const PendingNode&, const SplitCandidate&, const Box& left, const Box& right);
 //   void write_references(const PendingNode&, std::uint32_t* out);  // node.count ids
 //
 // Primitives keep the pending nodes' data as a stack too: a node's data starts at its
 // `base`, and divide() replaces the parent's data with the right child's followed by the
-// left child's (the left child is built next).
+// left child's (the left child is built next). A method that keeps the output nodes and
+// its working data in one pool (the sweep) answers room_to_search and room_to_split:
+// whether searching, then splitting, fits beside `reserved_nodes` nodes (those emitted and
+// one for each pending node); where not, the node becomes a leaf, as with the budgets.
 // Internal to the library.
 #pragma once
 #include <cstdint>
@@ -59,14 +65,14 @@ struct ChildLayout {
     std::uint32_t left_count, right_count, left_base, right_base;
 };
 
-// The driver's own arrays: the output tree and the pending-node stack.
+// The driver's arrays: the output tree and the pending-node stack. The nodes come from
+// the Primitives' carve(), which puts them at the arena's start.
 struct DriverArrays {
     Node* nodes = nullptr;
     std::uint32_t* refs = nullptr;
     PendingNode* pending = nullptr;
 
     void carve(Carver& c, const BuildLimits& l) {
-        nodes = c.take<Node>(l.max_nodes);
         refs = c.take<std::uint32_t>(l.max_refs);
         pending = c.take<PendingNode>(kMaxTreeDepth + 2);  // one right sibling per level
     }
@@ -80,8 +86,8 @@ public:
         : config_(config), limits_(limits), out_(arrays), primitives_(primitives) {}
 
     BuildResult run(const Box& bounds) {
-        primitives_.init_root();
-        out_.pending[pending_count_++] = {kNoParent, 0, limits_.triangles, 0, limits_.max_refs, bounds, 1.0};
+        const std::uint32_t root_base = primitives_.init_root();
+        out_.pending[pending_count_++] = {kNoParent, 0, limits_.triangles, root_base, limits_.max_refs, bounds, 1.0};
         while (pending_count_ > 0) {
             // A copy: splitting pushes children into the slot this node occupied.
             const PendingNode node = out_.pending[--pending_count_];
@@ -98,8 +104,13 @@ private:
             out_.nodes[node.parent] = Node::inner(p.axis(), p.split(), index);
         }
         SplitCandidate best;
-        if (node.count > 0 && node.depth < limits_.max_depth && node.cell.surface_area() > 0.0)
+        if (node.count > 0 && node.depth < limits_.max_depth && node.cell.surface_area() > 0.0) {
+            if (!primitives_.room_to_search(node, nodes_used_ + pending_count_)) {
+                budget_exhausted_ = true;
+                return make_leaf(node, index);
+            }
             best = primitives_.find_split(node);
+        }
         const double leaf_cost = static_cast<double>(config_.intersection_cost) * node.count;
         if (best.axis < 0 || !(best.cost < leaf_cost)) return make_leaf(node, index);
         if (!split_fits(node, best)) {
@@ -109,12 +120,14 @@ private:
         split(node, index, best);
     }
 
-    // A split is taken only if the references it may add fit the node's allowance and
-    // the nodes fit the node budget, so every array is big enough by construction.
+    // A split is taken only if the references it may add fit the node's allowance, the
+    // nodes fit the node budget and the method's working data fits, so every array is big
+    // enough by construction.
     bool split_fits(const PendingNode& node, const SplitCandidate& split) const {
         const std::uint64_t refs = std::uint64_t{split.left_count} + split.right_count;
         const std::uint64_t nodes = std::uint64_t{nodes_used_} + pending_count_ + 2;
-        return refs <= node.allowance && nodes <= limits_.max_nodes;
+        return refs <= node.allowance && nodes <= limits_.max_nodes &&
+               primitives_.room_to_split(node, split, static_cast<std::uint32_t>(nodes));
     }
 
     void split(const PendingNode& node, std::uint32_t index, const SplitCandidate& split) {

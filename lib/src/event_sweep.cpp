@@ -187,117 +187,179 @@ void sort_events(Event* first, Event* last) {
 
 }  // namespace
 
-void EventSweep::carve(Carver& c) {
-    for (auto& e : events_) e = c.take<Event>(2ull * limits_.max_refs);
-    // Scratch holds both children's events (4N) in divide() and the sweep's three group
-    // arrays (2n + 1 entries of 4 bytes each) in find_split(), never both at once.
-    const std::uint64_t group_capacity = 2ull * limits_.triangles + 1;
-    const std::uint64_t for_groups = (3 * 4 * group_capacity + sizeof(Event) - 1) / sizeof(Event);
-    scratch_ = c.take<Event>(std::max<std::uint64_t>(4ull * limits_.triangles, for_groups));
-    static_assert(sizeof(float) == 4 && sizeof(Event) == 8);
-    if (scratch_ != nullptr) {  // null when only measuring
-        groups_.pos = reinterpret_cast<float*>(scratch_);
-        groups_.starts = reinterpret_cast<std::uint32_t*>(groups_.pos + group_capacity);
-        groups_.ends = groups_.starts + group_capacity;
+namespace {
+
+// The pool, in 8-byte slots, for n triangles. It must hold the root's block (6n) with,
+// below it, the root sort's buffer (2n) and the root search's groups (3n + 2); the rest
+// is room for splits and, later, for the nodes beside the pending blocks. The root's
+// split is the peak on the standard meshes (bunny, dragon, default scene: 9.3 to 9.9
+// slots per triangle), and nothing of theirs is refused; fifteen slots (120 bytes) let
+// a root split through whose straddlers are up to about half of the triangles.
+// 15 * 2^28 + 64 < 2^32, so every slot index fits the 32-bit bases.
+constexpr std::uint64_t kPoolSlotsPerTriangle = 15;
+constexpr std::uint64_t pool_slots(std::uint64_t n) { return kPoolSlotsPerTriangle * n + 64; }
+static_assert(pool_slots(std::uint64_t{1} << 28) < (std::uint64_t{1} << 32));
+
+// The sweep's three group arrays (2c + 1 entries of 4 bytes each) of a node of c triangles.
+constexpr std::uint64_t group_capacity(std::uint64_t c) { return 2 * c + 1; }
+constexpr std::uint64_t group_slots(std::uint64_t c) { return (3 * 4 * group_capacity(c) + 7) / 8; }
+
+constexpr std::uint64_t straddler_slots(std::uint64_t s) { return (sizeof(Straddler) * s + 7) / 8; }
+
+// Slots below a block that a split of it takes at most, from the closed-cell counts
+// (which bound the counts after clipping): the left child's block, one axis of the right
+// child's fresh events and, below them, the straddlers, the triangles counted on both sides.
+std::uint64_t split_slots(const PendingNode& node, const SplitCandidate& split) {
+    const std::uint64_t straddlers = std::uint64_t{split.left_count} + split.right_count - node.count;
+    return 6 * std::uint64_t{split.left_count} + 2 * straddlers + straddler_slots(straddlers);
+}
+
+// Merges the sorted events [begin, middle) with the sorted events `fresh` into
+// [begin, begin + (middle - begin) + fresh_count), from the back, so in place.
+void merge_backwards(Event* begin, Event* middle, const Event* fresh, std::uint32_t fresh_count) {
+    Event* out = middle + fresh_count;
+    const Event* f = fresh + fresh_count;
+    while (f > fresh) {
+        const bool take_old = middle > begin && f[-1] < middle[-1];
+        *--out = take_old ? *--middle : *--f;
     }
-    straddlers_ = c.take<Straddler>(limits_.triangles);
+}
+
+}  // namespace
+
+void EventSweep::carve(Carver& c, Node*& nodes) {
+    static_assert(sizeof(Node) == sizeof(Event) && alignof(Node) <= alignof(Event));
+    static_assert(sizeof(float) == 4 && sizeof(Event) == 8 && alignof(Straddler) <= alignof(Event));
+    const std::uint64_t slots = pool_slots(limits_.triangles);
+    pool_ = c.take<Event>(slots);
+    pool_slots_ = static_cast<std::uint32_t>(slots);
+    nodes = reinterpret_cast<Node*>(pool_);  // null when only measuring
     side_ = c.take<std::uint8_t>(limits_.triangles);
     const bool radix = limits_.triangles >= kRadixMinTriangles;
     radix_counts_ = c.take<std::uint32_t>(radix ? std::size_t{kRadixPasses} * kRadixBuckets : 0);
 }
 
-void EventSweep::init_root() {
-    for (std::uint32_t t = 0; t < limits_.triangles; ++t) {
+std::uint32_t EventSweep::init_root() {
+    const std::uint32_t n = limits_.triangles;
+    const std::uint32_t base = pool_slots_ - 6 * n;
+    Event* const events[3] = {pool_ + base, pool_ + base + 2 * n, pool_ + base + 4 * n};
+    for (std::uint32_t t = 0; t < n; ++t) {
         const Box b = triangle_bounds(tris_[t]);
         for (int a = 0; a < 3; ++a) {
-            events_[a][2 * t] = {b.lo[a], t << 1};
-            events_[a][2 * t + 1] = {b.hi[a], (t << 1) | 1u};
+            events[a][2 * t] = {b.lo[a], t << 1};
+            events[a][2 * t + 1] = {b.hi[a], (t << 1) | 1u};
         }
     }
-    const std::uint32_t count = 2 * limits_.triangles;
-    for (auto* e : events_) {
-        if (limits_.triangles >= kRadixMinTriangles)
-            radix_sort_by_position(e, scratch_, count, radix_counts_);
+    for (Event* e : events) {
+        if (n >= kRadixMinTriangles)
+            radix_sort_by_position(e, pool_ + base - 2 * n, 2 * n, radix_counts_);
         else
-            std::sort(e, e + count);
+            std::sort(e, e + 2 * n);
     }
+    return base;
+}
+
+bool EventSweep::room_to_search(const PendingNode& node, std::uint32_t reserved_nodes) const {
+    return std::uint64_t{reserved_nodes} + group_slots(node.count) <= node.base;
+}
+
+bool EventSweep::room_to_split(const PendingNode& node, const SplitCandidate& split,
+                               std::uint32_t reserved_nodes) const {
+    return std::uint64_t{reserved_nodes} + split_slots(node, split) <= node.base;
+}
+
+// The groups lie just below the node's block.
+EventGroups EventSweep::groups_below(const PendingNode& node) const {
+    EventGroups g;
+    g.pos = reinterpret_cast<float*>(pool_ + node.base - group_slots(node.count));
+    g.starts = reinterpret_cast<std::uint32_t*>(g.pos + group_capacity(node.count));
+    g.ends = g.starts + group_capacity(node.count);
+    return g;
 }
 
 SplitCandidate EventSweep::find_split(const PendingNode& node) const {
     SplitCandidate best;
     const double inv_area = 1.0 / node.cell.surface_area();
+    const EventGroups groups = groups_below(node);
     for (int a = 0; a < 3; ++a) {
         // A flat axis has no plane strictly inside the cell.
         if (!(node.cell.lo[a] < node.cell.hi[a])) continue;
         const SahEvaluator sah(config_, node.cell, a, inv_area);
-        sweep_axis(events_[a] + node.base, 2 * node.count, node.cell, a, sah, groups_, best);
+        sweep_axis(pool_ + node.base + 2 * node.count * a, 2 * node.count, node.cell, a, sah, groups, best);
     }
     return best;
 }
 
 void EventSweep::write_references(const PendingNode& node, std::uint32_t* out) const {
-    const Event* events = events_[0] + node.base;
+    const Event* events = pool_ + node.base;  // axis 0
     for (std::uint32_t i = 0; i < 2 * node.count; ++i)
         if (!events[i].is_end()) *out++ = events[i].triangle();
 }
 
-// Both children's lists are built in scratch, then copied over the parent's events: the
-// right child's first (it is built last), the left child's on top. Each child's list is
-// the parent's events of the triangles entirely on its side, in their sorted order,
-// merged with the freshly sorted events of the straddlers clipped to the child. The
-// fresh events are sorted at the end of the child's range in scratch and merged forwards
-// in place: the merge writes at most as far as it has read, since the parent's events it
-// still has to write fill exactly the gap before the unread fresh events.
+// The left child's block is built in the gap just below the parent's block and the
+// right child's lists in place of the parent's, one axis at a time; then both move up so
+// that the right child's block ends where the parent's did and the left child's (built
+// next, the stack's top) lies just below it. On each axis, a child's list is the parent's
+// events of the triangles entirely on its side, in their sorted order, merged with the
+// freshly sorted events of the straddlers clipped to the child. The left child's fresh
+// events are sorted at the end of its list and merged forwards in place: the merge writes
+// at most as far as it has read, since the parent's events it still has to write fill
+// exactly the gap before the unread fresh events. The right child's events are packed at
+// the start of the parent's list (a child holds at most as many triangles as its parent)
+// and its fresh events, sorted below the left block, merged in from the back.
 ChildLayout EventSweep::divide(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                                const Box& right_cell) {
+    straddlers_ = reinterpret_cast<Straddler*>(pool_ + node.base - split_slots(node, split));
     const Division d = classify(node, split, left_cell, right_cell);
     const std::uint32_t right_events = 2 * (d.right_only + d.right_straddlers);
     const std::uint32_t left_events = 2 * (d.left_only + d.left_straddlers);
-    Event* const right_begin = scratch_;
-    Event* const right_end = scratch_ + right_events;
-    Event* const left_begin = right_end;
-    Event* const left_end = left_begin + left_events;
+    Event* const parent = pool_ + node.base;
+    Event* const left_block = parent - 3 * left_events;
+    Event* const right_fresh = left_block - 2 * d.right_straddlers;
     for (int a = 0; a < 3; ++a) {
-        Event* const right_fresh = right_end - 2 * d.right_straddlers;
+        Event* const left_begin = left_block + left_events * a;
+        Event* const left_end = left_begin + left_events;
         Event* const left_fresh = left_end - 2 * d.left_straddlers;
         straddler_events(a, kRightOnly, d.straddlers, right_fresh);
         straddler_events(a, kLeftOnly, d.straddlers, left_fresh);
-        sort_events(right_fresh, right_end);
+        sort_events(right_fresh, left_block);
         sort_events(left_fresh, left_end);
-        merge_children(events_[a] + node.base, 2 * node.count, left_begin, left_fresh, left_end, right_begin,
-                       right_fresh, right_end);
-        std::memcpy(events_[a] + node.base, scratch_, sizeof(Event) * (right_events + left_events));
+        Event* const list = parent + 2 * node.count * a;
+        Event* const packed = deal(list, 2 * node.count, left_begin, left_fresh, left_end);
+        merge_backwards(list, packed, right_fresh, 2 * d.right_straddlers);
     }
-    return {left_events / 2, right_events / 2, node.base + right_events, node.base};
+    // The right lists move up (each to no lower than it lies, and the last first, so none
+    // overwrites one still to move), then the left block to just below them.
+    Event* const end = parent + 6 * node.count;
+    for (int a = 2; a >= 0; --a)
+        std::memmove(end - right_events * (3 - a), parent + 2 * node.count * a, sizeof(Event) * right_events);
+    Event* const right_block = end - 3 * right_events;
+    std::memmove(right_block - 3 * left_events, left_block, sizeof(Event) * 3 * left_events);
+    const auto right_base = static_cast<std::uint32_t>(right_block - pool_);
+    return {left_events / 2, right_events / 2, right_base - 3 * left_events, right_base};
 }
 
-// Deals the parent's events to the children and merges in the fresh ones. The side of
-// an event varies unpredictably, so it selects the output pointer (a conditional move)
+// Deals the parent's events: those of left-only triangles merged with the left child's
+// fresh events, those of right-only triangles packed at the start of `parent` (which
+// writes no further than it has read); returns the end of the packed ones. The side of an
+// event varies unpredictably, so it selects the output pointer (a conditional move)
 // instead of a branch; straddlers' parent events are written to a slot never advanced
 // past. A branch is taken only where a fresh event comes first, which is rare.
-void EventSweep::merge_children(const Event* parent, std::uint32_t count, Event* left, const Event* left_fresh,
-                                const Event* left_end, Event* right, const Event* right_fresh,
-                                const Event* right_end) const {
+Event* EventSweep::deal(Event* parent, std::uint32_t count, Event* left, const Event* left_fresh,
+                        const Event* left_end) const {
     // Above every event: positions are finite.
     constexpr Event kNone{std::numeric_limits<float>::infinity(), 0xFFFFFFFFu};
     Event left_next = left_fresh < left_end ? *left_fresh : kNone;
-    Event right_next = right_fresh < right_end ? *right_fresh : kNone;
+    Event* right = parent;
     Event discard;
     for (std::uint32_t i = 0; i < count; ++i) {
         const Event e = parent[i];
         const std::uint8_t side = side_[e.triangle()];
         const bool to_left = side == kLeftOnly, to_right = side == kRightOnly;
-        // Nearly always e lies below the next fresh event of its side; only otherwise
-        // (or for a straddler's event, whose side has no list here) look closer.
-        const float next = to_left ? left_next.pos : right_next.pos;
-        if (!(e.pos < next)) {
-            if (to_left && event_less(left_next, e)) {
-                while (left_fresh < left_end && *left_fresh < e) *left++ = *left_fresh++;
-                left_next = left_fresh < left_end ? *left_fresh : kNone;
-            } else if (to_right && event_less(right_next, e)) {
-                while (right_fresh < right_end && *right_fresh < e) *right++ = *right_fresh++;
-                right_next = right_fresh < right_end ? *right_fresh : kNone;
-            }
+        // Nearly always e lies below the next fresh event; only otherwise look closer.
+        if (to_left && !(e.pos < left_next.pos) && event_less(left_next, e)) {
+            while (left_fresh < left_end && *left_fresh < e) *left++ = *left_fresh++;
+            left_next = left_fresh < left_end ? *left_fresh : kNone;
         }
         Event* out = to_left ? left : (to_right ? right : &discard);
         *out = e;
@@ -305,6 +367,7 @@ void EventSweep::merge_children(const Event* parent, std::uint32_t count, Event*
         right += to_right;
     }
     // What is left of the fresh events already lies where it belongs.
+    return right;
 }
 
 // Marks each triangle of the node left-only, right-only or straddling, and clips the
@@ -318,7 +381,7 @@ void EventSweep::merge_children(const Event* parent, std::uint32_t count, Event*
 // A triangle still marked both is a straddler; its start lies before or at the plane.
 EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                                           const Box& right_cell) {
-    const Event* events = events_[split.axis] + node.base;
+    const Event* events = pool_ + node.base + 2 * node.count * split.axis;
     const std::uint32_t count = 2 * node.count;
     const float pos = split.pos;
     const Event* at = std::partition_point(events, events + count, [pos](const Event& e) { return e.pos < pos; });

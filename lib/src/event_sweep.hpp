@@ -2,6 +2,15 @@
 // Primitives for the exact SAH sweep (Wald & Havran 2006, section 4.3): each pending
 // node's triangles are three per-axis lists of extent events, sorted once at the root
 // and then divided in linear time, with perfect splits. Internal to the library.
+//
+// Memory. The output nodes and the events share one pool of 8-byte slots: nodes grow up
+// from its start, the pending nodes' event blocks form a stack that grows down from its
+// end, and the free gap between them holds whatever one step needs for a moment (the
+// sweep's groups, a split's left block and its straddlers; the right child is made in
+// place of its parent). Splits and searches that
+// would not fit in the gap are refused (the node becomes a leaf), so the pool is a true
+// bound, and it can be much smaller than the worst case of every array at once: the
+// nodes and the pending events never both reach theirs.
 #pragma once
 #include <cstdint>
 #include <span>
@@ -43,8 +52,10 @@ public:
     EventSweep(MeshSource triangles, const BuildConfig& config, const BuildLimits& limits)
         : tris_(triangles), config_(config), limits_(limits) {}
 
-    void carve(Carver& c);
-    void init_root();
+    void carve(Carver& c, Node*& nodes);
+    std::uint32_t init_root();  // the root's block lies at the pool's end
+    bool room_to_search(const PendingNode& node, std::uint32_t reserved_nodes) const;
+    bool room_to_split(const PendingNode& node, const SplitCandidate& split, std::uint32_t reserved_nodes) const;
     SplitCandidate find_split(const PendingNode& node) const;
     ChildLayout divide(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                        const Box& right_cell);
@@ -63,20 +74,20 @@ private:
     Division classify(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                       const Box& right_cell);
     void straddler_events(int axis, Side side, std::uint32_t straddlers, Event* out) const;
-    void merge_children(const Event* parent, std::uint32_t count, Event* left, const Event* left_fresh,
-                        const Event* left_end, Event* right, const Event* right_fresh, const Event* right_end) const;
+    EventGroups groups_below(const PendingNode& node) const;
+    Event* deal(Event* parent, std::uint32_t count, Event* left, const Event* left_fresh, const Event* left_end) const;
 
     MeshSource tris_;
     const BuildConfig& config_;
     BuildLimits limits_;
-    // A node's events on axis a are events_[a][base .. base + 2 * count): every triangle
-    // has exactly one start and one end event per axis.
-    Event* events_[3] = {nullptr, nullptr, nullptr};  // 2 * max_refs each
-    Event* scratch_ = nullptr;                        // 4 * N: both children's lists
-    EventGroups groups_;                              // the same memory, for find_split
-    Straddler* straddlers_ = nullptr;                 // N
-    std::uint8_t* side_ = nullptr;                    // N
-    std::uint32_t* radix_counts_ = nullptr;           // the root sort's histograms, large N only
+    // A node's block is pool_[base .. base + 6 * count): its events on axis a are
+    // pool_[base + 2 * count * a ..][0 .. 2 * count), since every triangle has exactly one
+    // start and one end event per axis. The output nodes are pool_[0 .. nodes_used).
+    Event* pool_ = nullptr;
+    std::uint32_t pool_slots_ = 0;
+    Straddler* straddlers_ = nullptr;        // in the gap, during divide()
+    std::uint8_t* side_ = nullptr;           // N
+    std::uint32_t* radix_counts_ = nullptr;  // the root sort's histograms, large N only
 };
 
 }  // namespace kdtrav::detail

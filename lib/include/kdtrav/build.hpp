@@ -31,7 +31,8 @@ struct BuildConfig {
     float empty_bonus = 0.8f;         // lambda: SAH cost factor when one child is empty
     std::uint32_t max_depth = 0;      // 0: round(8 + 1.3 log2 N), at most kMaxTreeDepth
     // References may grow to reference_budget * N + 64. When a split would exceed that,
-    // or the node budget 2 * max references + 1, the node becomes a leaf instead, so that
+    // or the node budget 2 * max references + 1, or (sweep) the working memory that
+    // required_bytes() provides beside the nodes, the node becomes a leaf instead, so that
     // required_bytes() is a true upper bound and a build never runs out of memory halfway.
     float reference_budget = 4.0f;
     SplitMethod method = SplitMethod::sweep;
@@ -54,7 +55,7 @@ struct BuildResult {
     std::size_t bytes_used = 0;      // with ok: nodes and references, contiguous at the arena's start
     std::uint32_t bad_triangle = 0;  // with invalid_triangle: its index
     InvalidTriangle reason = InvalidTriangle::none;
-    bool budget_exhausted = false;  // a split was refused because of the reference/node budget
+    bool budget_exhausted = false;  // a split was refused for the reference/node budget or working memory
     TreeView tree;                  // empty unless status == ok
 };
 
@@ -64,6 +65,9 @@ std::size_t max_references(std::size_t triangle_count, const BuildConfig& config
 
 // Bytes of arena a build of n triangles needs (an upper bound; the arena should be
 // aligned to 8 bytes, or up to 7 more bytes are needed). 0 beyond the supported count.
+// The sweep takes 137 bytes per triangle with the default budget (plus 24 KiB from 2048
+// triangles on), the binned method about 250; compact() then moves the tree into
+// exactly its size.
 std::size_t required_bytes(std::size_t triangle_count, const BuildConfig& config = {});
 
 // Builds a tree into `arena`. On success the tree's nodes and references occupy the first
