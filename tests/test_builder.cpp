@@ -338,6 +338,13 @@ TEST(Builder, RequiredBytesGrowsWithTheReferenceBudget) {
     EXPECT_EQ(required_bytes(1000, tiny), required_bytes(1000, small));
 }
 
+// Issue 11's bound for the default config: at most 150 bytes per triangle (the sweep's
+// pool is 120, the references 16, the side marks 1, plus 24 KiB of radix histograms).
+TEST(Builder, RequiredBytesOfTheDefaultConfigIsAtMost150PerTriangle) {
+    for (const std::size_t n : {std::size_t{10000}, std::size_t{871414}, std::size_t{1} << 24, std::size_t{1} << 28})
+        EXPECT_LE(required_bytes(n), 150 * n) << n << " triangles";
+}
+
 // ---------------------------------------------------------------------------------
 // Input validation.
 
