@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "embree_peer.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <vector>
 
@@ -27,12 +28,18 @@ const char* error_name(RTCError e) {
     return "unrecognized error";
 }
 
+// A miss: t = tmax, prim kNoHit (Hit's defaults).
+Hit miss_of(const Ray& r) {
+    Hit h;
+    h.t = r.tmax;
+    return h;
+}
+
 // One query per ray, as kdtrav's single-ray variants do.
 void trace_all(RTCScene scene, std::span<const Ray> rays, Query query, std::span<Hit> hits) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const Ray& r = rays[i];
-        Hit h;
-        h.t = r.tmax;
+        Hit h = miss_of(r);
         if (scene && is_well_formed(r)) {
             RTCIntersectContext context;
             rtcInitIntersectContext(&context);
@@ -68,6 +75,98 @@ void trace_all(RTCScene scene, std::span<const Ray> rays, Query query, std::span
             }
         }
         hits[i] = h;
+    }
+}
+
+// Embree's packet types and calls of width N. The structures carry their own alignment
+// (RTC_ALIGN 16/32/64, what rtcIntersectN requires), so locals of these types are
+// aligned; the valid mask gets the same alignment.
+template <int N>
+struct PacketApi;
+template <>
+struct PacketApi<4> {
+    using RayHitN = RTCRayHit4;
+    static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit4* rh) {
+        rtcIntersect4(valid, s, c, rh);
+    }
+    static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRay4* r) {
+        rtcOccluded4(valid, s, c, r);
+    }
+};
+template <>
+struct PacketApi<8> {
+    using RayHitN = RTCRayHit8;
+    static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* rh) {
+        rtcIntersect8(valid, s, c, rh);
+    }
+    static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRay8* r) {
+        rtcOccluded8(valid, s, c, r);
+    }
+};
+template <>
+struct PacketApi<16> {
+    using RayHitN = RTCRayHit16;
+    static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* rh) {
+        rtcIntersect16(valid, s, c, rh);
+    }
+    static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRay16* r) {
+        rtcOccluded16(valid, s, c, r);
+    }
+};
+
+// Consecutive groups of N rays as one packet each; lanes past the end of the rays (the
+// tail packet) and malformed rays are masked off (valid 0) and answered with a miss, as
+// trace_all answers malformed rays without asking Embree.
+template <int N>
+void trace_packets(RTCScene scene, std::span<const Ray> rays, Query query, std::span<Hit> hits) {
+    using Api = PacketApi<N>;
+    for (std::size_t first = 0; first < rays.size(); first += N) {
+        const std::size_t lanes = std::min<std::size_t>(N, rays.size() - first);
+        typename Api::RayHitN rh;
+        alignas(alignof(typename Api::RayHitN)) int valid[N];
+        bool any = false;
+        for (std::size_t k = 0; k < std::size_t{N}; ++k) {
+            const bool on = k < lanes && scene && is_well_formed(rays[first + k]);
+            valid[k] = on ? -1 : 0;
+            any |= on;
+            const Ray r = on ? rays[first + k] : Ray{};  // inactive lanes: any finite values
+            rh.ray.org_x[k] = r.org[0];
+            rh.ray.org_y[k] = r.org[1];
+            rh.ray.org_z[k] = r.org[2];
+            rh.ray.dir_x[k] = r.dir[0];
+            rh.ray.dir_y[k] = r.dir[1];
+            rh.ray.dir_z[k] = r.dir[2];
+            rh.ray.tnear[k] = r.tmin;
+            rh.ray.tfar[k] = r.tmax;
+            rh.ray.time[k] = 0.0f;
+            rh.ray.mask[k] = 0xFFFFFFFFu;
+            rh.ray.id[k] = static_cast<unsigned>(k);
+            rh.ray.flags[k] = 0;
+            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        if (any) {
+            RTCIntersectContext context;
+            rtcInitIntersectContext(&context);
+            if (query == Query::any_hit)
+                Api::occluded(valid, scene, &context, &rh.ray);
+            else
+                Api::intersect(valid, scene, &context, &rh);
+        }
+        for (std::size_t k = 0; k < lanes; ++k) {
+            const Ray& r = rays[first + k];
+            Hit h = miss_of(r);
+            if (valid[k] && query == Query::any_hit && rh.ray.tfar[k] < 0.0f) {  // -inf on occlusion
+                h.t = r.tmin;
+                h.prim = 0;
+            } else if (valid[k] && query == Query::closest_hit && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) {
+                h.t = rh.ray.tfar[k];
+                h.u = rh.hit.u[k];
+                h.v = rh.hit.v[k];
+                h.prim = rh.hit.primID[k];
+            }
+            hits[first + k] = h;
+        }
     }
 }
 
@@ -158,9 +257,18 @@ bool EmbreePeer::build(std::span<const Triangle> triangles, bool robust, std::st
 Seconds EmbreePeer::build_seconds() const { return impl_->build_seconds; }
 std::size_t EmbreePeer::scene_bytes() const { return impl_->scene_bytes; }
 
-Seconds EmbreePeer::trace(std::span<const Ray> rays, Query query, std::span<Hit> hits) const {
+bool is_embree_packet_width(int width) { return width == 1 || width == 4 || width == 8 || width == 16; }
+
+Seconds EmbreePeer::trace(std::span<const Ray> rays, Query query, std::span<Hit> hits, int width) const {
     RTCScene scene = impl_->scene;
-    return time_of([&] { trace_all(scene, rays, query, hits); });
+    return time_of([&] {
+        switch (width) {
+            case 4: trace_packets<4>(scene, rays, query, hits); break;
+            case 8: trace_packets<8>(scene, rays, query, hits); break;
+            case 16: trace_packets<16>(scene, rays, query, hits); break;
+            default: trace_all(scene, rays, query, hits); break;
+        }
+    });
 }
 
 #else  // !KDTRAV_HAVE_EMBREE
@@ -183,7 +291,8 @@ bool EmbreePeer::build(std::span<const Triangle>, bool, std::string& error) {
 }
 Seconds EmbreePeer::build_seconds() const { return {}; }
 std::size_t EmbreePeer::scene_bytes() const { return 0; }
-Seconds EmbreePeer::trace(std::span<const Ray>, Query, std::span<Hit>) const { return {}; }
+bool is_embree_packet_width(int width) { return width == 1 || width == 4 || width == 8 || width == 16; }
+Seconds EmbreePeer::trace(std::span<const Ray>, Query, std::span<Hit>, int) const { return {}; }
 
 #endif
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Embree 3 as a peer for `kdtrav bench --peer embree`: the same triangles and rays,
-// traced with rtcIntersect1 / rtcOccluded1, as a performance baseline (TOOLCHAIN.md
+// traced with rtcIntersect1 / rtcOccluded1 or in packets with rtcIntersect4/8/16 /
+// rtcOccluded4/8/16, as a performance baseline (TOOLCHAIN.md
 // section 1). Embree headers stay inside embree_peer.cpp, so this header compiles with
 // or without Embree; embree_available() says which.
 #pragma once
@@ -22,6 +23,9 @@ bool embree_available();
 
 // The Embree version string ("3.13.5"), or "built without Embree".
 std::string embree_description();
+
+// The widths EmbreePeer::trace takes: 1 (single rays), 4, 8 and 16.
+bool is_embree_packet_width(int width);
 
 class EmbreePeer {
 public:
@@ -45,8 +49,10 @@ public:
     // Traces every ray into hits (prim = primitive id in triangle order). Closest hit:
     // t and prim of Embree's hit. Any hit (rtcOccluded1 tells only whether): prim 0 and
     // t = tmin on a hit. Malformed rays (kdtrav::is_well_formed) are misses without a
-    // call to Embree. Returns the time spent.
-    Seconds trace(std::span<const Ray> rays, Query query, std::span<Hit> hits) const;
+    // call to Embree. width 1 traces one ray per call (rtcIntersect1); 4, 8 or 16 traces
+    // consecutive groups of that many rays as one packet (rtcIntersectN), malformed rays
+    // and the missing lanes of a short last packet masked off. Returns the time spent.
+    Seconds trace(std::span<const Ray> rays, Query query, std::span<Hit> hits, int width = 1) const;
 
 private:
     struct Impl;
