@@ -32,6 +32,7 @@ add_executable(kdtrav_tool
   render.cpp
   report.cpp
   table.cpp
+  ray_order.cpp
   tracing.cpp
   ${KDTRAV_TOOL_COMMANDS}
 )
