@@ -28,7 +28,7 @@ target_link_libraries(kdtrav_oracle PUBLIC kdtrav Boost::headers gmp PRIVATE CGA
 target_compile_options(kdtrav_oracle PRIVATE -Wall -Wextra)
 
 # The property checks shared by the tests, the fuzzers and `kdtrav verify`.
-add_library(kdtrav_verify STATIC properties.cpp scenes.cpp hit_accuracy.cpp candidates.cpp)
+add_library(kdtrav_verify STATIC properties.cpp scenes.cpp hit_accuracy.cpp candidates.cpp check.cpp)
 target_include_directories(kdtrav_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdtrav_verify PUBLIC kdtrav_oracle kdtrav_testkit kdtrav_support kdtrav)
 target_compile_options(kdtrav_verify PRIVATE -Wall -Wextra)
@@ -39,6 +39,9 @@ endif()
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
 include(GoogleTest)
+# The adversarial generators and check_variant<V>() / check_intersector() of check.hpp,
+# for users' checks (examples/check_intersector.cpp) as for ours.
+target_link_libraries(kdtrav_verify PUBLIC rapidcheck)
 
 add_executable(test_oracle oracle/test_oracle.cpp)
 target_link_libraries(test_oracle PRIVATE kdtrav_oracle GTest::gtest_main)

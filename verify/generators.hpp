@@ -120,6 +120,21 @@ inline rc::Gen<std::vector<Triangle>> scene() {
         scene_scale());
 }
 
+// A scene far from the origin: scene() moved by 2^e (e from 10 to 40) along some axes, so
+// that the grid's coincidences survive only partly the rounding of the sums (vertices,
+// split planes and origins a few ulps apart, cells thinner than their coordinates' ulp).
+inline rc::Gen<std::vector<Triangle>> far_scene() {
+    return g::apply(
+        [](std::vector<Triangle> s, int e, int axes, bool negative) {
+            Vec3 offset{};
+            for (int a = 0; a < 3; ++a)
+                if ((axes >> a) & 1) offset[a] = std::ldexp(negative ? -1.0f : 1.0f, e);
+            for (auto& t : s) t = {t.v0 + offset, t.v1 + offset, t.v2 + offset};
+            return s;
+        },
+        scene(), g::inRange(10, 41), g::inRange(1, 8), g::arbitrary<bool>());
+}
+
 // The largest vertex magnitude of a scene, for scaling rays to it.
 inline float scale_of(const std::vector<Triangle>& s) {
     float m = 0;

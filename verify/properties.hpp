@@ -30,6 +30,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <span>
@@ -335,5 +336,33 @@ private:
     std::unique_ptr<TreeContext> tree_;
     std::unique_ptr<PreparedList<List>> prepared_;
 };
+
+// ---------------------------------------------------------------------------------
+// Checks for users on given scenes and rays (check.hpp adds RapidCheck's adversarial ones).
+
+// A closest-hit intersector over a triangle soup: the answer the library's contract asks
+// of a traversal (docs/contract.md): the closest float-test hit, ties to the lower index,
+// a miss at tmax, and a miss at tmax for a malformed ray.
+using Intersector = std::function<Hit(std::span<const Triangle>, const Ray&)>;
+
+// Variant V on one scene and its rays: every property (SC, RC, PC, D, W, T, AH, BR, PR).
+template <class V>
+Tally check_variant_on(std::vector<Triangle> triangles, std::span<const Ray> rays) {
+    Tally tally;
+    if (first_invalid_triangle(triangles) >= 0) {
+        check_bad_triangles(triangles, tally);
+        return tally;
+    }
+    const Checker<VariantList<V>> checker(std::move(triangles));
+    checker.check_tree(tally);
+    for (const Ray& r : rays) checker.check_ray(r, tally);
+    return tally;
+}
+
+// An intersector on one scene and its rays: D (the answer is the brute-force answer of
+// the library's triangle test, unless the exact segment of the answer does not touch the
+// brute-force winner) and BR. It walks no tree of ours, so SC, PC and T do not apply.
+Tally check_intersector_on(std::span<const Triangle> triangles, const Intersector& closest_hit,
+                           std::span<const Ray> rays);
 
 }  // namespace kdtrav::verify
