@@ -8,6 +8,7 @@
 #include "kdtrav/leaf_intersector.hpp"
 #include "kdtrav/mesh.hpp"
 #include "kdtrav/observer.hpp"
+#include "kdtrav/packet.hpp"
 #include "kdtrav/registry.hpp"
 #include "kdtrav/self_check.hpp"
 #include "kdtrav/trace.hpp"

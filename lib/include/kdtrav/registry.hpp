@@ -13,6 +13,7 @@
 #include "kdtrav/variants/backtrack.hpp"
 #include "kdtrav/variants/branchless.hpp"
 #include "kdtrav/variants/brute_force.hpp"
+#include "kdtrav/variants/packet.hpp"
 #include "kdtrav/variants/pushdown.hpp"
 #include "kdtrav/variants/recursive_direction.hpp"
 #include "kdtrav/variants/recursive_direction_2v.hpp"
@@ -32,9 +33,10 @@ struct VariantList {
     static constexpr std::size_t size = sizeof...(Vs);
 };
 
-using Variants = VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart,
-                             ShortStackPushdown, StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless,
-                             Branchless2v, RecursiveDirection2v, Ropes, RopeTrees, Backtrack, SparseBoxes>;
+using Variants =
+    VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart, ShortStackPushdown,
+                StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless, Branchless2v, RecursiveDirection2v, Ropes,
+                RopeTrees, Backtrack, SparseBoxes, Packet4, Packet8, Packet16>;
 
 static_assert(
     []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),

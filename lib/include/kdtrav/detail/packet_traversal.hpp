@@ -1,0 +1,287 @@
+// SPDX-License-Identifier: Apache-2.0
+// Packet traversal (Wald, Slusallek, Benthin and Wagner, "Interactive Rendering with
+// Coherent Ray Tracing", 2001; survey section 4.2): the rays of a packet descend the tree
+// together, each with its own parameter interval, and the packet enters a node when any
+// of its rays needs it. One node fetch and one stack entry serve every ray of the packet.
+//
+// ONE CONTRACT PER RAY. Each lane makes, at every node, exactly the decision the
+// single-ray stack traversal (detail/stack_traversal.hpp, recursive-direction) makes for
+// that ray alone, from the same floats:
+// - the split distance and its widening are cross_split's (RayPrecomputed's two formulas,
+//   computed for all lanes and selected, which gives the same bits as the scalar branch);
+// - a lane needs a child exactly when its interval there is not empty. For a lane whose
+//   own interval [t0, t1] is not empty, near = [t0, min(t1, t_hi)] is not empty iff
+//   cross_split's visit_near (!(t0 > t_hi)), and far = [max(t0, t_lo), t1] iff its
+//   visit_far (NaN bounds leave the interval whole, as there);
+// - the near child is the same for every lane, because a packet only ever holds rays
+//   whose direction components have the same sign bits (trace_packet splits a packet by
+//   octant), so every lane sees its leaves in its own single-ray order;
+// - the single-ray loop drops a popped entry when its entry distance lies beyond the
+//   best hit, and so does each lane here. A lane that needed only the far child of a node
+//   (which the single-ray loop enters at once, with no such test) passes the test anyway:
+//   its near interval [t0, min(t1, t_hi)] is empty, so t_lo <= t_hi < t0 and its far
+//   interval starts at its own t0, which is no later than its best hit (every interval a
+//   lane holds starts no later than its best: popped ones by the test, children by
+//   inheriting t0 or this argument), and its best hit cannot change while the packet
+//   walks the near subtree, where the lane is idle.
+// Every lane therefore hands the same primitives, in the same order, to the same
+// intersector as the single-ray traversal, and gets the same hit, bit for bit, with
+// the same tie-break; its observer sees the same inner nodes, leaves and tests.
+//
+// Step bound: the packet enters each node at most once per octant group (each node has
+// one parent; an entry is pushed once and popped once), and each lane at most the nodes
+// its single-ray traversal enters. Stack bound: pending entries are far children of
+// distinct ancestors, so at most tree.depth of them.
+//
+// The lane loops are plain loops over arrays of Lanes floats, written so that compilers
+// vectorize them (no branch inside); the Cortex-M build runs them as scalar loops.
+#pragma once
+#include <bit>
+#include <cstdint>
+#include <span>
+#include <utility>
+
+#include "kdtrav/detail/query_context.hpp"
+#include "kdtrav/detail/stacks.hpp"
+
+namespace kdtrav::detail {
+
+// One bit per lane; packets have at most 32 lanes.
+using LaneMask = std::uint32_t;
+
+template <std::uint32_t Lanes>
+inline constexpr LaneMask kAllLanes = Lanes == 32 ? ~LaneMask{0} : (LaneMask{1} << Lanes) - 1;
+
+// Calls f(lane) for every set bit of mask, lowest lane first.
+template <class F>
+KDTRAV_INLINE constexpr void for_each_lane(LaneMask mask, F&& f) {
+    while (mask) {
+        f(static_cast<std::uint32_t>(std::countr_zero(mask)));
+        mask &= mask - 1;
+    }
+}
+
+// The parameter intervals of every lane of a packet at one node.
+template <std::uint32_t Lanes>
+struct LaneIntervals {
+    float t0[Lanes];
+    float t1[Lanes];
+};
+
+// The per-lane values of RayPrecomputed, one array per axis, so that the lane loops read
+// consecutive floats.
+template <std::uint32_t Lanes>
+struct PacketRays {
+    float org[3][Lanes];
+    float inv_dir[3][Lanes];
+    float divisor[3][Lanes];
+
+    constexpr void set(std::uint32_t lane, const RayPrecomputed& pre) {
+        for (int a = 0; a < 3; ++a) {
+            org[a][lane] = pre.org[a];
+            inv_dir[a][lane] = pre.inv_dir[a];
+            divisor[a][lane] = pre.divisor[a];
+        }
+    }
+};
+
+// An observer for one lane: it forwards the lane's events to the caller's observer, or
+// drops them (inner == nullptr). A bounded query's meter (budget.hpp) is forwarded too, so
+// a lane traced with one sees its budget exactly as a single-ray query does.
+template <class Observer>
+struct LaneObserver {
+    Observer* inner = nullptr;
+
+    constexpr void inner_node(std::uint32_t i) {
+        if (inner) inner->inner_node(i);
+    }
+    constexpr void leaf(std::uint32_t i, const Node& n, float t0, float t1) {
+        if (inner) inner->leaf(i, n, t0, t1);
+    }
+    constexpr void primitive_test(std::uint32_t i) {
+        if (inner) inner->primitive_test(i);
+    }
+    constexpr void stack_depth(std::uint32_t d) {
+        if (inner) inner->stack_depth(d);
+    }
+    constexpr void restart() {}
+    constexpr void backtrack() {}
+    constexpr void rope_follow() {}
+    constexpr void spill() {}
+
+    constexpr bool leaf_allowed() { return !inner || inner->leaf_allowed(); }
+    constexpr bool take_test() { return !inner || inner->take_test(); }
+    constexpr bool exhausted() const { return inner && inner->exhausted(); }
+};
+
+template <class O>
+inline constexpr bool is_budget_meter<LaneObserver<O>> = is_budget_meter<O>;
+
+// A pending far child: its node, the lanes whose interval in it is not empty, and the
+// intervals.
+template <std::uint32_t Lanes>
+struct PacketEntry {
+    std::uint32_t node;
+    LaneMask lanes;
+    LaneIntervals<Lanes> t;
+};
+
+// The near and far children of an inner node for every lane (cross_split per lane).
+template <std::uint32_t Lanes>
+struct PacketCrossing {
+    LaneMask near = 0, far = 0;  // lanes whose child interval is not empty
+    float near_t1[Lanes];        // near child: [t0, near_t1]
+    float far_t0[Lanes];         // far child: [far_t0, t1]
+};
+
+template <std::uint32_t Lanes>
+KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& rays, const Node& node,
+                                                                const LaneIntervals<Lanes>& t, LaneMask active) {
+    const int a = node.axis();
+    const float split = node.split();
+    PacketCrossing<Lanes> c;
+    LaneMask near = 0, far = 0;
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        // RayPrecomputed::distance_to_plane without its branch: both formulas, selected.
+        const float x = split - rays.org[a][i];
+        const float fast = x * rays.inv_dir[a][i];
+        const float slow = x / rays.divisor[a][i];
+        const TInterval w = widen_split_distance(fast == fast ? fast : slow);
+        c.near_t1[i] = w.hi < t.t1[i] ? w.hi : t.t1[i];
+        c.far_t0[i] = w.lo > t.t0[i] ? w.lo : t.t0[i];
+        near |= static_cast<LaneMask>(t.t0[i] <= c.near_t1[i]) << i;
+        far |= static_cast<LaneMask>(c.far_t0[i] <= t.t1[i]) << i;
+    }
+    c.near = near & active;
+    c.far = far & active;
+    return c;
+}
+
+// The walk of one octant group. `lanes` holds one QueryContext per lane (query_context.hpp),
+// `active` the lanes of the group whose root interval is not empty; the walk returns once
+// no lane of `needed` has work left (every lane, or the one lane a single-ray query asks
+// about), with each lane's best hit in its context.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* lanes,
+                 LaneIntervals<Lanes> t, LaneMask active, LaneMask needed) {
+    using Entry = PacketEntry<Lanes>;
+    FixedStack<Entry, StackCapacity> stack;
+    NullObserver no_events;  // stack depths are reported per lane below
+    LaneMask live = active;  // lanes not yet finished (any-hit found, budget spent)
+    std::uint32_t index = 0;
+    while (true) {
+        Node node = tree.nodes[index];
+        while (!node.is_leaf()) {
+            for_each_lane(active, [&](std::uint32_t i) { lanes[i].observer.inner_node(index); });
+            const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+            const std::uint32_t left = index + 1, right = node.right_child();
+            const bool neg = negative[node.axis()];
+            const std::uint32_t near_child = neg ? right : left, far_child = neg ? left : right;
+            if (c.near == 0) {
+                index = far_child;
+                for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
+                active = c.far;
+            } else {
+                if (c.far != 0) {
+                    prefetch(tree.nodes.data() + far_child);
+                    Entry e{far_child, c.far, {}};
+                    for (std::uint32_t i = 0; i < Lanes; ++i) {
+                        e.t.t0[i] = c.far_t0[i];
+                        e.t.t1[i] = t.t1[i];
+                    }
+                    stack.push(e, no_events);
+                    for_each_lane(e.lanes, [&](std::uint32_t i) { lanes[i].observer.stack_depth(stack.size()); });
+                }
+                index = near_child;
+                for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
+                active = c.near;
+            }
+            node = tree.nodes[index];
+        }
+        for_each_lane(active, [&](std::uint32_t i) {
+            lanes[i].visit_leaf(index, node, t.t0[i], t.t1[i]);
+            if (lanes[i].done()) live &= ~(LaneMask{1} << i);
+        });
+        if ((live & needed) == 0) return;
+        // The next entry some lane still needs: one whose cell may hold a hit no farther
+        // than that lane's best.
+        while (true) {
+            if (stack.empty()) return;
+            const Entry e = stack.pop();
+            LaneMask m = e.lanes & live;
+            for_each_lane(m, [&](std::uint32_t i) {
+                if (e.t.t0[i] > lanes[i].best.t) m &= ~(LaneMask{1} << i);
+            });
+            if ((m & needed) != 0) {
+                index = e.node;
+                t = e.t;
+                active = m;
+                break;
+            }
+        }
+    }
+}
+
+// The sign bits of a direction, as an octant number 0..7.
+constexpr std::uint32_t octant(const RayPrecomputed& pre) {
+    return std::uint32_t{pre.dir_negative[0]} | std::uint32_t{pre.dir_negative[1]} << 1 |
+           std::uint32_t{pre.dir_negative[2]} << 2;
+}
+
+// The per-lane contexts of a packet: the query state of each lane (its ray, its
+// intersector test, its best hit, its observer).
+template <Query Q, std::uint32_t Lanes, class Intersector, class Observer>
+struct PacketQuery {
+    using Test = decltype(std::declval<const Intersector&>().for_ray(std::declval<const Ray&>()));
+    using Context = QueryContext<Q, Test, LaneObserver<Observer>>;
+
+    LaneObserver<Observer> observers[Lanes];
+    Context contexts[Lanes];
+
+    PacketQuery(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
+                Observer* const (&lane_observers)[Lanes])
+        : PacketQuery(tree, rays, intersector, lane_observers, std::make_integer_sequence<std::uint32_t, Lanes>{}) {}
+
+private:
+    template <std::uint32_t... I>
+    PacketQuery(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
+                Observer* const (&lane_observers)[Lanes], std::integer_sequence<std::uint32_t, I...>)
+        : observers{LaneObserver<Observer>{lane_observers[I]}...},
+          contexts{Context{tree, rays[I], intersector.for_ray(rays[I]), observers[I], initial_hit(rays[I])}...} {}
+};
+
+// Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
+// lane's root interval, then one walk per octant group that holds a wanted lane. Lane i
+// reports its events to *lane_observers[i] (none when null); hits[i] is its answer for
+// every lane of `wanted` (other lanes keep a miss or a partial answer).
+template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, class Intersector, class Observer>
+void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
+                 Observer* const (&lane_observers)[Lanes], LaneMask wanted, std::span<Hit, Lanes> hits) {
+    PacketQuery<Q, Lanes, Intersector, Observer> query(tree, rays, intersector, lane_observers);
+    PacketRays<Lanes> soa;
+    LaneIntervals<Lanes> root;
+    std::uint32_t octants[Lanes];
+    LaneMask pending = 0;
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        const RayPrecomputed pre(rays[i]);
+        soa.set(i, pre);
+        const TInterval r = root_interval(tree, pre, rays[i]);
+        root.t0[i] = r.lo;
+        root.t1[i] = r.hi;
+        octants[i] = octant(pre);
+        if (r.lo <= r.hi) pending |= LaneMask{1} << i;
+    }
+    while ((pending & wanted) != 0) {
+        const std::uint32_t first = static_cast<std::uint32_t>(std::countr_zero(pending & wanted));
+        LaneMask group = 0;
+        for_each_lane(pending, [&](std::uint32_t i) {
+            if (octants[i] == octants[first]) group |= LaneMask{1} << i;
+        });
+        const bool negative[3] = {(octants[first] & 1u) != 0, (octants[first] & 2u) != 0, (octants[first] & 4u) != 0};
+        walk_packet<Lanes, StackCapacity>(tree, soa, negative, query.contexts, root, group, group & wanted);
+        pending &= ~group;
+    }
+    for (std::uint32_t i = 0; i < Lanes; ++i) hits[i] = query.contexts[i].best;
+}
+
+}  // namespace kdtrav::detail

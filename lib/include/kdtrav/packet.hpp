@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+// Tracing packets of rays (survey section 4): the calls a user writes.
+//
+//   kdtrav::Hit hits[8];
+//   kdtrav::trace_packet<kdtrav::Packet8>(prepared.data, mesh, rays, hits);
+//
+// `rays` and `hits` are spans (or arrays) of exactly V::lanes elements; hits[i] is the
+// answer for rays[i], bit for bit what trace<RecursiveDirection> gives that ray alone, and
+// a miss for a malformed one. Rays whose directions have different sign bits may share a
+// packet (it is split by octant), but coherent packets (neighbouring pixels of a tile,
+// shadow rays towards one light) are what make packets fast.
+#pragma once
+#include <span>
+
+#include "kdtrav/trace.hpp"
+#include "kdtrav/variants/packet.hpp"
+
+namespace kdtrav {
+
+// A registered variant with a packet entry point of V::lanes rays.
+template <class V>
+concept PacketVariant = Variant<V> &&
+    requires(const typename V::Data& data, std::span<const Ray, V::lanes> rays, std::span<Hit, V::lanes> hits,
+             const TriangleIntersector<std::span<const Triangle>>& intersector, NullObserver& observer) {
+    { V::lanes } -> std::convertible_to<std::uint32_t>;
+    V::template trace_packet<Query::closest_hit>(data, rays, intersector, observer, hits);
+    V::template trace_packet<Query::any_hit>(data, rays, intersector, observer, hits);
+};
+
+// The answers for a packet of rays with packet variant V prepared (prepare<V>, trace.hpp).
+// The observer sees the events of every lane, as if each ray were traced alone.
+template <PacketVariant V, Query Q = Query::closest_hit, Scene S, TraversalObserver O = NullObserver>
+void trace_packet(const typename V::Data& data, const S& scene, std::span<const Ray, V::lanes> rays,
+                  std::span<Hit, V::lanes> hits, O&& observer = {}) {
+    if constexpr (LeafIntersector<S>)
+        V::template trace_packet<Q>(data, rays, scene, observer, hits);
+    else
+        V::template trace_packet<Q>(data, rays, TriangleIntersector(scene), observer, hits);
+}
+
+// Whether anything lies on each ray's segment: occluded[i] for rays[i].
+template <PacketVariant V, Scene S, TraversalObserver O = NullObserver>
+void occluded_packet(const typename V::Data& data, const S& scene, std::span<const Ray, V::lanes> rays,
+                     std::span<bool, V::lanes> occluded, O&& observer = {}) {
+    Hit hits[V::lanes];
+    trace_packet<V, Query::any_hit>(data, scene, rays, std::span<Hit, V::lanes>(hits), observer);
+    for (std::uint32_t i = 0; i < V::lanes; ++i) occluded[i] = hits[i].found();
+}
+
+}  // namespace kdtrav

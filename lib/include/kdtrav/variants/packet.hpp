@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: Apache-2.0
+// packet-4, packet-8, packet-16: Wald's packet traversal (survey section 4.2) of 4, 8 or
+// 16 rays at once, detail/packet_traversal.hpp. Each ray of a packet gets exactly the
+// answer recursive-direction gives it alone, bit for bit; packets of rays with mixed
+// direction signs are split by octant, and malformed rays in a packet miss.
+//
+// The packet entry point is trace_packet (kdtrav/packet.hpp). The single-ray entry that
+// every variant has (and that the properties, the exhaustive check, the fuzzers and
+// `kdtrav verify` call) traces the ray as one lane of a packet whose other lanes are its
+// companions (detail/packet_companions.hpp): neighbours that share its octant and
+// diverge from it, and malformed or mixed-sign rays. So every check of a single ray is
+// also a check that the other lanes of its packet cannot change its answer.
+//
+// Memory per packet: tree.depth stack entries of 12 + 8 * Lanes bytes (node, lane masks,
+// two intervals per lane). Step bound: the lane's own nodes, at most nodes.size().
+#pragma once
+#include "kdtrav/detail/numbered_name.hpp"
+#include "kdtrav/detail/packet_companions.hpp"
+#include "kdtrav/detail/packet_traversal.hpp"
+#include "kdtrav/detail/stack_preparation.hpp"
+
+namespace kdtrav {
+
+template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth>
+struct PacketT : detail::StackPreparation<StackCapacity> {
+    static_assert(Lanes >= 2 && Lanes <= 32, "a packet has 2 to 32 lanes (one bit each in a LaneMask)");
+    using typename detail::StackPreparation<StackCapacity>::Data;
+
+    static constexpr std::uint32_t lanes = Lanes;
+    static constexpr const char* name = detail::NumberedName<"packet", Lanes, 0>::value;
+
+    // Every lane of the packet; lane i reports its events to `observer`, all to the same one.
+    template <Query Q, class Intersector, class Observer>
+    static void trace_packet(const Data& d, std::span<const Ray, Lanes> rays, const Intersector& intersector,
+                             Observer& observer, std::span<Hit, Lanes> hits) {
+        Observer* observers[Lanes];
+        for (auto& o : observers) o = &observer;
+        detail::trace_lanes<Q, Lanes, StackCapacity>(d.tree, rays, intersector, observers, detail::kAllLanes<Lanes>,
+                                                     hits);
+    }
+
+    // One ray, as a lane of a packet of companions; only its lane reports events.
+    template <Query Q, class Intersector, class Observer>
+    static Hit trace(const Data& d, const Ray& ray, const Intersector& intersector, Observer& observer) {
+        const detail::CompanionPacket<Lanes> packet(ray);
+        Observer* observers[Lanes] = {};
+        observers[packet.lane] = &observer;
+        Hit hits[Lanes];
+        detail::trace_lanes<Q, Lanes, StackCapacity>(d.tree, std::span<const Ray, Lanes>(packet.rays), intersector,
+                                                     observers, detail::LaneMask{1} << packet.lane,
+                                                     std::span<Hit, Lanes>(hits));
+        return hits[packet.lane];
+    }
+};
+
+using Packet4 = PacketT<4>;
+using Packet8 = PacketT<8>;
+using Packet16 = PacketT<16>;
+
+}  // namespace kdtrav
