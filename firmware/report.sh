@@ -228,7 +228,7 @@ END {
     printf "%s\n    {\"name\": \"%s\", \"code_bytes\": %s, \"stack_bytes\": %s, \"mean_instructions_per_ray\": %s, \"worst_instructions_per_ray\": %s, \"worst_ray\": %s}", \
       (i > 1 ? "," : ""), name[i], num(code[s]), num(stack[s]), mean[i], worst[i], worst_ray[i] > json
     if (name[i] != "brute-force" && code[s] != "" && (best_code < 0 || code[s] + 0 < best_code)) { best_code = code[s] + 0; smallest = name[i] }
-    # The 1 KiB target is for one ray; a packet variant's stack holds an interval per lane
+    # The 1 KiB target is for one ray; the stack of a packet variant holds an interval per lane
     # per level (docs/variants/packets.md), and its row in the table says how much.
     if (name[i] !~ /^packet-/ && stack[s] + 0 > worst_stack) { worst_stack = stack[s] + 0; deepest = name[i] }
     if (name[i] == "recursive-direction") { rd_mean = mean[i]; rd_worst = worst[i] }
