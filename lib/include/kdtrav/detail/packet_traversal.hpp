@@ -8,7 +8,7 @@
 // single-ray stack traversal (detail/stack_traversal.hpp, recursive-direction) makes for
 // that ray alone, from the same floats:
 // - the split distance and its widening are cross_split's (RayPrecomputed's two formulas,
-//   computed for all lanes and selected, which gives the same bits as the scalar branch);
+//   split_distances below);
 // - a lane needs a child exactly when its interval there is not empty. For a lane whose
 //   own interval [t0, t1] is not empty, near = [t0, min(t1, t_hi)] is not empty iff
 //   cross_split's visit_near (!(t0 > t_hi)), and far = [max(t0, t_lo), t1] iff its
@@ -34,7 +34,8 @@
 // distinct ancestors, so at most tree.depth of them.
 //
 // The lane loops are plain loops over arrays of Lanes floats, written so that compilers
-// vectorize them (no branch inside); the Cortex-M build runs them as scalar loops.
+// can vectorize them (no branch inside); the Cortex-M build runs them as scalar loops.
+// Explicit SIMD per ISA is not written yet (docs/variants/packets.md).
 #pragma once
 #include <bit>
 #include <cstdint>
@@ -134,26 +135,48 @@ struct PacketCrossing {
     float far_t0[Lanes];         // far child: [far_t0, t1]
 };
 
+// RayPrecomputed::distance_to_plane for every lane: the product first, for all lanes at
+// once; the division only where the product is NaN (a tiny or huge direction component,
+// a ray in the plane), which is rare, so the common case has no division and no branch
+// per lane. The same formulas give the same bits as the scalar traversal.
+template <std::uint32_t Lanes>
+KDTRAV_INLINE constexpr void split_distances(const PacketRays<Lanes>& rays, int axis, float split, float (&t)[Lanes]) {
+    bool any_nan = false;
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        t[i] = (split - rays.org[axis][i]) * rays.inv_dir[axis][i];
+        any_nan |= t[i] != t[i];
+    }
+    if (any_nan) [[unlikely]]
+        for (std::uint32_t i = 0; i < Lanes; ++i)
+            if (t[i] != t[i]) t[i] = (split - rays.org[axis][i]) / rays.divisor[axis][i];
+}
+
+// The lanes whose flag is set, as a LaneMask.
+template <std::uint32_t Lanes>
+KDTRAV_INLINE constexpr LaneMask lane_bits(const std::int32_t (&flags)[Lanes]) {
+    LaneMask m = 0;
+    for (std::uint32_t i = 0; i < Lanes; ++i) m |= static_cast<LaneMask>(flags[i] & 1) << i;
+    return m;
+}
+
 template <std::uint32_t Lanes>
 KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& rays, const Node& node,
                                                                 const LaneIntervals<Lanes>& t, LaneMask active) {
-    const int a = node.axis();
-    const float split = node.split();
+    float d[Lanes];
+    split_distances(rays, node.axis(), node.split(), d);
     PacketCrossing<Lanes> c;
-    LaneMask near = 0, far = 0;
+    // Flags in int arrays rather than bits shifted into a mask inside the loop, so that
+    // the loop vectorizes (GCC 12 gives up on the shifts).
+    std::int32_t near[Lanes], far[Lanes];
     for (std::uint32_t i = 0; i < Lanes; ++i) {
-        // RayPrecomputed::distance_to_plane without its branch: both formulas, selected.
-        const float x = split - rays.org[a][i];
-        const float fast = x * rays.inv_dir[a][i];
-        const float slow = x / rays.divisor[a][i];
-        const TInterval w = widen_split_distance(fast == fast ? fast : slow);
+        const TInterval w = widen_split_distance(d[i]);
         c.near_t1[i] = w.hi < t.t1[i] ? w.hi : t.t1[i];
         c.far_t0[i] = w.lo > t.t0[i] ? w.lo : t.t0[i];
-        near |= static_cast<LaneMask>(t.t0[i] <= c.near_t1[i]) << i;
-        far |= static_cast<LaneMask>(c.far_t0[i] <= t.t1[i]) << i;
+        near[i] = t.t0[i] <= c.near_t1[i];
+        far[i] = c.far_t0[i] <= t.t1[i];
     }
-    c.near = near & active;
-    c.far = far & active;
+    c.near = lane_bits(near) & active;
+    c.far = lane_bits(far) & active;
     return c;
 }
 
