@@ -234,6 +234,16 @@ TEST_F(ToolTest, UsageErrorsExitTwoWithAMessage) {
         {"bench @MESH --repeat 0", "--repeat"},
         {"bench @MESH --repeat", "--repeat"},
         {"variants --size 1x1", "--size"},
+        {"bench @MESH --packets 3", "--packets: '3' is not a packet width"},
+        {"bench @MESH --packets 4,32", "--packets: '32'"},
+        {"bench @MESH --packets 8,8", "given twice"},
+        {"bench @MESH --packets", "--packets"},
+        {"render @MESH -o x.png --packets 2", "--packets: '2'"},
+        {"render @MESH -o x.png --packets 4,8", "one width"},
+        {"render @MESH -o x.png --packets 4 --variant ropes", "not both"},
+        {"bench @MESH --rays random --order tiles", "--order"},
+        {"bench @MESH --order diagonal", "--order"},
+        {"rays @MESH --kind random -o r.bin --order tiles", "--order"},
     };
     for (const auto& c : cases) {
         std::string args = c[0];
@@ -307,6 +317,75 @@ TEST_F(ToolTest, InfoAndBenchReportTheTree) {
     EXPECT_EQ(bench.out.front(), '{');
     EXPECT_NE(bench.out.find("\"cpu_mrays_per_second\""), std::string::npos);
     EXPECT_NE(bench.err.find("Mrays/s"), std::string::npos);  // the table moves to stderr with --json
+}
+
+// --packets W runs packet-W beside recursive-direction (its reference), every lane's hit
+// bit-identical to it, in both ray orders; with Embree, rtcIntersectW of the same width.
+TEST_F(ToolTest, BenchPacketsRunBesideTheReference) {
+    const std::string mesh = quoted(write_mesh());
+    for (const char* order : {"rows", "tiles"}) {
+        const ToolRun r =
+            run("bench " + mesh + " --size 30x17 --repeat 1 --any-hit --packets 4,8,16 --order " + order + " --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        for (const char* who : {"recursive-direction", "packet-4", "packet-8", "packet-16"})
+            EXPECT_NE(r.out.find(std::string("\"who\": \"") + who + "\""), std::string::npos) << who;
+        EXPECT_EQ(r.out.find("\"who\": \"ropes\""), std::string::npos) << "--packets narrows the default set";
+        EXPECT_NE(r.out.find("\"packet_width\": 16"), std::string::npos);
+        std::istringstream table(r.err);
+        int identical = 0;  // the speed table's agreement column
+        for (std::string line; std::getline(table, line);)
+            if (line.starts_with("packet-")) {
+                identical += line.find("identical") != std::string::npos;
+                EXPECT_EQ(line.find("differ"), std::string::npos) << order << ": " << line;
+            }
+        EXPECT_EQ(identical, 6) << r.err;  // 3 widths x 2 queries
+    }
+    const ToolRun peer = run("bench " + mesh + " --size 30x17 --repeat 1 --packets 8 --peer embree --json");
+    if (peer.err.find("built without Embree") != std::string::npos) GTEST_SKIP() << "built without Embree";
+    ASSERT_EQ(peer.status, 0) << peer.err;
+    EXPECT_NE(peer.out.find("\"who\": \"embree-8\""), std::string::npos) << peer.out;
+    EXPECT_NE(peer.out.find("\"cpu_speed_vs_embree_same_width\""), std::string::npos) << peer.out;
+    EXPECT_NE(peer.err.find("vs embree-N"), std::string::npos) << peer.err;
+}
+
+// Packets change how rays are traced, never what they hit: the same image.
+TEST_F(ToolTest, RenderWithPacketsIsTheSameImage) {
+    const std::string mesh = quoted(write_mesh());
+    ASSERT_EQ(run("render " + mesh + " -o single.png --size 45x31 --variant recursive-direction").status, 0);
+    for (const char* width : {"4", "8", "16"}) {
+        const ToolRun r = run("render " + mesh + " -o packets.png --size 45x31 --packets " + width);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find("packet-" + std::string(width)), std::string::npos) << r.out;
+        EXPECT_EQ(read_file(path("packets.png")), read_file(path("single.png"))) << "--packets " << width;
+    }
+}
+
+// --order tiles: the same rays as rows, 8x8 tiles in row order and Z order inside, so
+// rays 0-15 are the 4x4 block at the top-left corner; cut tiles at the edges keep
+// their pixels.
+TEST_F(ToolTest, TileOrderIsAPermutationOfRows) {
+    const std::string mesh = quoted(write_mesh());
+    const auto records = [&](const std::string& order, const std::string& size) {
+        const ToolRun r = run("rays " + mesh + " --kind primary --size " + size + " --order " + order + " -o r.bin");
+        EXPECT_EQ(r.status, 0) << r.err;
+        const std::string bytes = read_file(path("r.bin"));
+        std::vector<std::string> rays;
+        for (std::size_t i = 0; i + 32 <= bytes.size(); i += 32) rays.push_back(bytes.substr(i, 32));
+        return rays;
+    };
+    const std::vector<std::string> rows = records("rows", "16x16"), tiles = records("tiles", "16x16");
+    ASSERT_EQ(tiles.size(), 256u);
+    const int block[16][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {2, 0}, {3, 0}, {2, 1}, {3, 1},
+                              {0, 2}, {1, 2}, {0, 3}, {1, 3}, {2, 2}, {3, 2}, {2, 3}, {3, 3}};
+    for (int k = 0; k < 16; ++k) EXPECT_EQ(tiles[k], rows[block[k][1] * 16 + block[k][0]]) << "ray " << k;
+    EXPECT_EQ(tiles[64], rows[8]) << "the second tile starts at pixel (8, 0)";
+    for (const std::string size : {"16x16", "13x10"}) {
+        std::vector<std::string> a = records("rows", size), b = records("tiles", size);
+        EXPECT_NE(a, b) << size;
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        EXPECT_EQ(a, b) << size;
+    }
 }
 
 // kdtrav verify: every variant clean on the test mesh, and the per-variant table (the

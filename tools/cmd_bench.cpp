@@ -16,6 +16,7 @@
 #include "peer/embree_peer.hpp"
 #include "progress.hpp"
 #include "ray_file.hpp"
+#include "ray_order.hpp"
 #include "report.hpp"
 #include "table.hpp"
 #include "testkit/rays.hpp"
@@ -100,6 +101,7 @@ struct QueryRun {
     std::string who;
     bool peer = false;
     Query query = Query::closest_hit;
+    int width = 1;  // rays traced together: a packet variant's lanes, Embree's N of rtcIntersectN
     Samples time;
     std::size_t found = 0;
     std::optional<PerRay> per_ray;
@@ -141,8 +143,11 @@ Rays bench_rays(const ParsedArgs& args, const Box& box) {
     Rays r;
     if (source == "primary") {
         const ImageSize size = parse_size(args.string_or("--size", "1024x1024"), "--size");
+        const RayOrder order = order_from(args);
         r.kind = "primary " + std::to_string(size.width) + "x" + std::to_string(size.height);
-        r.rays = testkit::primary_rays(support::frame_box(box, size.width, size.height));
+        if (order != RayOrder::rows) r.kind += std::string(" (") + order_name(order) + ")";
+        r.rays = in_order(testkit::primary_rays(support::frame_box(box, size.width, size.height)), size.width,
+                          size.height, order);
     } else if (source == "random") {
         const std::uint64_t n = args.integer("--count", std::uint64_t{1} << 20, 1, std::uint64_t{1} << 27);
         const std::uint64_t seed = args.integer("--seed", 1, 0, UINT64_MAX);
@@ -165,18 +170,23 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
     std::vector<Hit> hits(rays.size());
     PassProgress progress(V::name, queries.size() * (1 + repeat));
     for (const Query query : queries) {
-        QueryRun run{V::name, false, query, {}, 0, std::nullopt, {}};
+        QueryRun run{V::name, false, query, static_cast<int>(group_size<V>()), {}, 0, std::nullopt, {}};
         with_query(query, [&]<Query Q>() {
             // The statistics pass runs first and doubles as the warm-up of the timed ones.
             PerRay p;
             TraversalStats total;
             double stack_sum = 0;
-            for (std::size_t i = 0; i < rays.size(); ++i) {
-                if (i % kProgressStride == 0) progress.within_pass(double(i) / rays.size());
+            // A group at a time through trace_rays, as the timed passes trace: one ray, or
+            // one packet whose counters are the sum of its lanes' (so for packet variants
+            // the stack and steps-max figures are per packet).
+            constexpr std::size_t group = group_size<V>();
+            for (std::size_t i = 0; i < rays.size(); i += group) {
+                if (i % kProgressStride < group) progress.within_pass(double(i) / rays.size());
+                const std::size_t m = std::min(group, rays.size() - i);
                 TraversalStats s;
-                (void)kdtrav::trace<V, Q>(prepared.data, scene.triangles, rays[i], s);
+                trace_rays<V, Q>(prepared.data, scene.triangles, rays.subspan(i, m), std::span(hits).subspan(i, m), s);
                 total.add(s);
-                stack_sum += s.stack_high_water;
+                stack_sum += double(s.stack_high_water) * m;
                 p.steps_max = std::max(p.steps_max, s.steps());
             }
             const double n = static_cast<double>(rays.size());
@@ -222,16 +232,27 @@ BuildRun time_builds(support::BuiltScene& scene, const BuildConfig& config, int 
     return run;
 }
 
+// Embree's name for a width: "embree" (rtcIntersect1), "embree-16" (rtcIntersect16).
+std::string embree_who(bool robust, int width) {
+    std::string who = robust ? "embree-robust" : "embree";
+    if (width > 1) who += '-' + std::to_string(width);
+    return who;
+}
+
+// rtcIntersect1 on both scenes (robust flag off and on), and rtcIntersectN for each of
+// `widths` on the default one, each on the same rays in the same order as kdtrav.
 void bench_embree(const support::BuiltScene& scene, std::span<const Ray> rays, const std::vector<Query>& queries,
-                  int repeat, const std::vector<Hit>& reference, std::vector<BuildRun>& builds,
-                  std::vector<QueryRun>& runs) {
+                  const std::vector<int>& widths, int repeat, const std::vector<Hit>& reference,
+                  std::vector<BuildRun>& builds, std::vector<QueryRun>& runs) {
     std::string error;
     const std::unique_ptr<bench::EmbreePeer> peer = bench::EmbreePeer::create(error);
     if (!peer) throw Failure("--peer embree: " + error);
     std::vector<Hit> hits(rays.size());
     for (const bool robust : {false, true}) {
-        const std::string who = robust ? "embree-robust" : "embree";
-        PassProgress progress(who, repeat + queries.size() * (1 + repeat));
+        const std::string who = embree_who(robust, 1);
+        std::vector<int> traced{1};
+        if (!robust) traced.insert(traced.end(), widths.begin(), widths.end());
+        PassProgress progress(who, repeat + traced.size() * queries.size() * (1 + repeat));
         BuildRun build{who, {}, 0};
         for (int k = 0; k < repeat; ++k) {
             if (!peer->build(scene.triangles, robust, error)) throw Failure(error);
@@ -240,18 +261,19 @@ void bench_embree(const support::BuiltScene& scene, std::span<const Ray> rays, c
         }
         build.bytes = peer->scene_bytes();
         builds.push_back(build);
-        for (const Query query : queries) {
-            QueryRun run{who, true, query, {}, 0, std::nullopt, {}};
-            (void)peer->trace(rays, query, hits);  // warm-up, untimed, as kdtrav's statistics pass
-            progress.pass_done();
-            for (int k = 0; k < repeat; ++k) {
-                run.time.add(peer->trace(rays, query, hits));
+        for (const int width : traced)
+            for (const Query query : queries) {
+                QueryRun run{embree_who(robust, width), true, query, width, {}, 0, std::nullopt, {}};
+                (void)peer->trace(rays, query, hits, width);  // warm-up, untimed, as kdtrav's statistics pass
                 progress.pass_done();
+                for (int k = 0; k < repeat; ++k) {
+                    run.time.add(peer->trace(rays, query, hits, width));
+                    progress.pass_done();
+                }
+                run.found = count_found(hits);
+                if (!reference.empty()) run.agreement = compare_hits(reference, hits, query, true);
+                runs.push_back(std::move(run));
             }
-            run.found = count_found(hits);
-            if (!reference.empty()) run.agreement = compare_hits(reference, hits, query, true);
-            runs.push_back(std::move(run));
-        }
     }
 }
 
@@ -270,6 +292,12 @@ std::optional<double> speed_ratio(const std::vector<QueryRun>& runs, const Query
     return p->time.cpu() / r.time.cpu();
 }
 
+// kdtrav packet speed / Embree's speed with packets of the same width.
+std::optional<double> packet_ratio(const std::vector<QueryRun>& runs, const QueryRun& r) {
+    if (r.width == 1) return std::nullopt;
+    return speed_ratio(runs, r, embree_who(false, r.width));
+}
+
 std::string agreement_text(const QueryRun& r, std::size_t rays) {
     if (!r.agreement.compared) return "reference";
     const Agreement& a = r.agreement;
@@ -282,7 +310,7 @@ std::string agreement_text(const QueryRun& r, std::size_t rays) {
 
 void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, const TreeSummary& tree,
                   const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs, bool with_peer,
-                  const std::vector<std::string>& notes) {
+                  bool with_packets, const std::vector<std::string>& notes) {
     const std::size_t n = rays.rays.size();
     out << "kdtrav bench: " << mesh.name << " (" << count(mesh.triangles.size()) << " triangles), " << count(n)
         << " rays (" << rays.kind << "), 1 thread, median of " << repeat << "\n\n";
@@ -300,6 +328,7 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
 
     std::vector<std::string> head{"traversal", "query", "cpu Mrays/s", "wall Mrays/s", "hit %"};
     if (with_peer) head.insert(head.end(), {"vs embree", "vs robust"});
+    if (with_peer && with_packets) head.push_back("vs embree-N");
     head.push_back("agreement");
     Table t(head);
     for (const QueryRun& r : runs) {
@@ -310,6 +339,10 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
                 const std::optional<double> x = speed_ratio(runs, r, peer);
                 row.push_back(x ? fixed(*x, 2) + "x" : "");
             }
+        if (with_peer && with_packets) {
+            const std::optional<double> x = packet_ratio(runs, r);
+            row.push_back(x ? fixed(*x, 2) + "x" : "");
+        }
         row.push_back(agreement_text(r, n));
         t.add_row(row);
     }
@@ -317,6 +350,8 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
     out << "  cpu Mrays/s from the median process CPU time, wall Mrays/s from the median wall time\n";
     if (with_peer)
         out << "  vs embree: kdtrav speed / Embree speed on the same rays, from CPU time (above 1: kdtrav faster)\n";
+    if (with_peer && with_packets)
+        out << "  vs embree-N: a packet variant's speed / Embree's rtcIntersectN (rtcOccludedN) with the same N\n";
     out << "  agreement: closest hits compared with the first variant's (t bits and prim); any-hit: hit or miss\n\n";
 
     Table s({"per ray (untimed pass)", "query", "inner", "leaves", "empty", "prim tests", "restarts", "backtracks",
@@ -363,6 +398,7 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
     j.key("traversal").begin_array();
     for (const QueryRun& r : runs) {
         j.begin_object().field("who", r.who).field("peer", r.peer).field("query", query_name(r.query));
+        j.field("packet_width", r.width);
         write_samples(j, r.time);
         j.field("cpu_mrays_per_second", mrays(n, r.time.cpu())).field("wall_mrays_per_second", mrays(n, r.time.wall()));
         j.field("hits", r.found);
@@ -374,6 +410,7 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
         for (const char* peer : {"embree", "embree-robust"})
             if (const std::optional<double> x = speed_ratio(runs, r, peer))
                 j.field(std::string("cpu_speed_vs_") + peer, *x);
+        if (const std::optional<double> x = packet_ratio(runs, r)) j.field("cpu_speed_vs_embree_same_width", *x);
         if (r.per_ray) {
             const PerRay& p = *r.per_ray;
             j.key("per_ray").begin_object();
@@ -404,28 +441,40 @@ int cmd_bench(const std::vector<std::string>& args) {
          {"--size", "", "WxH", "primary rays: image size (default 1024x1024)"},
          {"--count", "", "N", "random rays: how many (default 1048576)"},
          {"--seed", "", "S", "random rays: generator seed (default 1)"},
-         {"--variant", "", "NAME|all", "variant to time (default all; all skips brute force on large inputs)"},
+         order_option(),
+         {"--variant", "", "NAME|all",
+          "variant to time (default all, or recursive-direction with --packets; all skips brute force on large "
+          "inputs)"},
+         packets_option("also time the packet variants of these widths (a comma list: --packets 4,8,16); with "
+                        "--peer, Embree's rtcIntersectN of each width too"),
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
          {"--any-hit", "", "", "also time any-hit queries"},
          {"--peer", "", "embree", "trace the same rays with Embree 3 (robust flag off and on)"},
          method_option(),
          json_option()},
-        "Timed passes use NullObserver; per-ray statistics come from a separate pass with TraversalStats."};
+        "Timed passes use NullObserver; per-ray statistics come from a separate pass with TraversalStats.\n"
+        "--packets W runs packet-W besides the --variant set, whose default becomes recursive-direction (the\n"
+        "reference every packet lane must equal bit for bit); --variant all runs every variant once.\n"
+        "Packets are consecutive rays: --order tiles makes primary-ray packets coherent; random rays are not."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
         return kExitOk;
     }
     const int repeat = static_cast<int>(parsed.integer("--repeat", 5, 1, 1000));
-    const std::string variant = parsed.string_or("--variant", "all");
+    const std::vector<int> widths = packet_widths_from(parsed, true);
+    const std::string variant = parsed.string_or("--variant", widths.empty() ? "all" : default_variant_name());
     if (variant != "all") require_variant(variant);
+    std::vector<std::string> packet_variants;
+    for (const int w : widths) packet_variants.push_back(packet_variant_name(w));
     const bool with_peer = parsed.choice("--peer", {"embree"}, "") == "embree";
     if (with_peer && !bench::embree_available())
         throw Failure("--peer embree: built without Embree (Embree 3 was not found when the build was configured)");
     const std::string ray_source = parsed.string_or("--rays", "primary");
     if (ray_source != "random" && (parsed.find("--count") || parsed.find("--seed")))
         throw UsageError("--count and --seed apply to --rays random only");
-    if (ray_source != "primary" && parsed.find("--size")) throw UsageError("--size applies to --rays primary only");
+    if (ray_source != "primary" && (parsed.find("--size") || parsed.find("--order")))
+        throw UsageError("--size and --order apply to --rays primary only");
     const BuildConfig config = build_config_from(parsed);
     std::vector<Query> queries{Query::closest_hit};
     if (parsed.flag("--any-hit")) queries.push_back(Query::any_hit);
@@ -445,7 +494,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     std::vector<QueryRun> runs;
     std::vector<Hit> reference;
     for_each_variant([&]<class V>() {
-        if (variant != "all" && variant != V::name) return;
+        const bool packet = std::find(packet_variants.begin(), packet_variants.end(), V::name) != packet_variants.end();
+        if (variant != "all" && variant != V::name && !packet) return;
         const double pairs = static_cast<double>(rays.rays.size()) * static_cast<double>(mesh.triangles.size());
         if (variant == "all" && std::is_same_v<V, BruteForce> && pairs > kBruteForceBudget) {
             notes.push_back(std::string(V::name) + " skipped (" + count(static_cast<std::uint64_t>(pairs)) +
@@ -454,10 +504,14 @@ int cmd_bench(const std::vector<std::string>& args) {
         }
         bench_variant<V>(scene, rays.rays, queries, repeat, reference, runs);
     });
-    if (with_peer) bench_embree(scene, rays.rays, queries, repeat, reference, builds, runs);
+    if (with_peer) bench_embree(scene, rays.rays, queries, widths, repeat, reference, builds, runs);
     if (with_peer) notes.push_back(bench::embree_description() + ", device threads=1, default build quality");
 
-    print_tables(text_stream(parsed), mesh, rays, repeat, tree, builds, runs, with_peer, notes);
+    if (!widths.empty())
+        notes.push_back(
+            "packet variants: per-ray means are each packet's counters over its rays; stack and steps "
+            "max are per packet");
+    print_tables(text_stream(parsed), mesh, rays, repeat, tree, builds, runs, with_peer, !widths.empty(), notes);
     if (wants_json(parsed)) print_json(std::cout, mesh, rays, repeat, tree, builds, runs, notes);
     return kExitOk;
 }

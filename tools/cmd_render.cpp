@@ -23,6 +23,7 @@ int cmd_render(const std::vector<std::string>& args) {
         {{"--out", "-o", "FILE.png", "image file to write", true},
          {"--size", "", "WxH", "image size (default 800x600)"},
          variant_option(),
+         packets_option("trace in packets of W rays: the same as --variant packet-W (not with --variant)"),
          shade_option(),
          cost_option(),
          method_option(),
@@ -39,7 +40,9 @@ int cmd_render(const std::vector<std::string>& args) {
     }
     const std::string out_path = parsed.required("--out");
     const ImageSize size = parse_size(parsed.string_or("--size", "800x600"), "--size");
-    const std::string variant = variant_from(parsed);
+    const std::vector<int> widths = packet_widths_from(parsed, false);
+    if (!widths.empty() && parsed.find("--variant")) throw UsageError("give --variant or --packets, not both");
+    const std::string variant = widths.empty() ? variant_from(parsed) : packet_variant_name(widths.front());
     const Shade shade = shade_from(parsed, Shade::normal);
     const CostMetric metric = cost_metric_from(parsed, shade);
 

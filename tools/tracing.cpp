@@ -29,6 +29,35 @@ std::string variant_from(const ParsedArgs& args) {
     return name;
 }
 
+OptionSpec packets_option(const std::string& help) { return {"--packets", "", "4|8|16", help}; }
+
+std::vector<int> packet_widths_from(const ParsedArgs& args, bool many) {
+    const std::string* text = args.find("--packets");
+    if (!text) return {};
+    std::vector<int> widths;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t comma = text->find(',', start);
+        const std::string item = text->substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (item != "4" && item != "8" && item != "16")
+            throw UsageError("--packets: '" + item + "' is not a packet width; valid widths: 4, 8, 16" +
+                             (many ? " (or a comma list of them)" : ""));
+        if (std::find(widths.begin(), widths.end(), std::stoi(item)) != widths.end())
+            throw UsageError("--packets: width " + item + " given twice");
+        widths.push_back(std::stoi(item));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (widths.size() > 1 && !many) throw UsageError("--packets takes one width here (4, 8 or 16), not a list");
+    return widths;
+}
+
+std::string packet_variant_name(int width) {
+    const std::string name = "packet-" + std::to_string(width);
+    require_variant(name);
+    return name;
+}
+
 bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
                            std::span<const Ray> rays, std::vector<Hit>& hits) {
     require_variant(variant);

@@ -3,6 +3,7 @@
 // where the tool turns a name into a registry type (kdtrav::with_variant) and a
 // run-time query kind into the compile-time one.
 #pragma once
+#include <algorithm>
 #include <span>
 #include <string>
 #include <string_view>
@@ -25,6 +26,14 @@ void require_variant(std::string_view name);
 OptionSpec variant_option();
 std::string variant_from(const ParsedArgs& args);
 
+// --packets W: shorthand for the packet variant of width W, "packet-W" (W = 4, 8 or 16).
+OptionSpec packets_option(const std::string& help);
+// The widths --packets names, in the order given (a comma list "4,8,16" when `many`),
+// empty when it is absent. UsageError for any other width, or a list when !many.
+std::vector<int> packet_widths_from(const ParsedArgs& args, bool many);
+// "packet-W", checked with require_variant.
+std::string packet_variant_name(int width);
+
 // Prepares V for the scene's tree, or throws Failure naming the variant and the status.
 // Returned by move: the aux vector keeps its buffer, so spans in data stay valid.
 template <class V>
@@ -36,13 +45,39 @@ support::PreparedVariant<V> prepare_or_fail(const support::BuiltScene& scene) {
     return prepared;
 }
 
+// The rays trace_rays hands a variant at once: V::lanes for packet variants, 1 otherwise.
+template <class V>
+constexpr std::size_t group_size() {
+    if constexpr (PacketVariant<V>)
+        return V::lanes;
+    else
+        return 1;
+}
+
 // Traces rays[i] into hits[i] with the triangle intersector; the tight loop every
-// command times. Observer is NullObserver for timed passes.
+// command times. Observer is NullObserver for timed passes. A packet variant traces
+// consecutive groups of V::lanes rays as one packet each (so the ray order decides how
+// coherent its packets are); a short last group is padded with malformed rays, which
+// miss and whose hits are dropped, so every ray goes through trace_packet.
+inline constexpr Ray kPaddingRay{{0, 0, 0}, {1, 0, 0}, 1.0f, 0.0f};  // tmin > tmax: malformed, a miss
+
 template <class V, Query Q, class Observer>
 void trace_rays(const typename V::Data& data, std::span<const Triangle> triangles, std::span<const Ray> rays,
                 std::span<Hit> hits, Observer& observer) {
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        hits[i] = kdtrav::trace<V, Q>(data, triangles, rays[i], observer);
+    if constexpr (PacketVariant<V>) {
+        constexpr std::size_t n = V::lanes;
+        std::size_t i = 0;
+        for (; i + n <= rays.size(); i += n)
+            trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(rays.data() + i, n),
+                               std::span<Hit, n>(hits.data() + i, n), observer);
+        if (i == rays.size()) return;
+        Ray tail[n];
+        Hit tail_hits[n];
+        for (std::size_t k = 0; k < n; ++k) tail[k] = i + k < rays.size() ? rays[i + k] : kPaddingRay;
+        trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(tail), std::span<Hit, n>(tail_hits), observer);
+        std::copy(tail_hits, tail_hits + (rays.size() - i), hits.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+        for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = kdtrav::trace<V, Q>(data, triangles, rays[i], observer);
     }
 }
 
