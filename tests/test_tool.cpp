@@ -340,6 +340,12 @@ TEST_F(ToolTest, BenchPacketsRunBesideTheReference) {
             }
         EXPECT_EQ(identical, 6) << r.err;  // 3 widths x 2 queries
     }
+    // Shadow rays: one per primary hit, towards a light above the mesh.
+    const ToolRun shadow = run("bench " + mesh + " --rays shadow --size 30x17 --repeat 1 --any-hit --packets 4 --json");
+    ASSERT_EQ(shadow.status, 0) << shadow.err;
+    EXPECT_NE(shadow.out.find("\"ray_kind\": \"shadow 30x17\""), std::string::npos) << shadow.out;
+    EXPECT_EQ(shadow.err.find("differ"), std::string::npos) << shadow.err;
+
     const ToolRun peer = run("bench " + mesh + " --size 30x17 --repeat 1 --packets 8 --peer embree --json");
     if (peer.err.find("built without Embree") != std::string::npos) GTEST_SKIP() << "built without Embree";
     ASSERT_EQ(peer.status, 0) << peer.err;

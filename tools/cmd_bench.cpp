@@ -5,6 +5,7 @@
 // a shared machine it is the one that does not include waiting for a core.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -138,16 +139,43 @@ std::size_t count_found(std::span<const Hit> hits) {
     return static_cast<std::size_t>(std::count_if(hits.begin(), hits.end(), [](const Hit& h) { return h.found(); }));
 }
 
-Rays bench_rays(const ParsedArgs& args, const Box& box) {
+// Shadow rays start this far along their segment (which ends at the light, t = 1), so
+// that they do not find the surface they start on.
+constexpr float kShadowTmin = 1e-4f;
+
+// A point light above, left of and in front of the box (+y up, +z towards the camera).
+Vec3 light_of(const Box& box) {
+    const Vec3 size = box.hi - box.lo;
+    const float extent = std::sqrt(dot(size, size));
+    return (box.lo + box.hi) * 0.5f + Vec3{-0.5f, 1.0f, 0.5f} * extent;
+}
+
+// One ray per primary hit, in the primary rays' order, from the hit point to the light:
+// the segment t in [kShadowTmin, 1] (an any-hit query is the shadow test).
+std::vector<Ray> shadow_rays(const support::BuiltScene& scene, std::span<const Ray> primary, const Vec3& light) {
+    std::vector<Ray> rays;
+    for (const Ray& p : primary) {
+        const Hit h = kdtrav::trace(scene.tree(), scene.triangles, p);
+        if (!h.found()) continue;
+        const Vec3 at = p.org + p.dir * h.t;
+        rays.push_back(Ray{at, light - at, kShadowTmin, 1.0f});
+    }
+    return rays;
+}
+
+Rays bench_rays(const ParsedArgs& args, const support::BuiltScene& scene) {
+    const Box box = support::bounds_of(scene.triangles);
     const std::string source = args.string_or("--rays", "primary");
     Rays r;
-    if (source == "primary") {
+    if (source == "primary" || source == "shadow") {
         const ImageSize size = parse_size(args.string_or("--size", "1024x1024"), "--size");
         const RayOrder order = order_from(args);
-        r.kind = "primary " + std::to_string(size.width) + "x" + std::to_string(size.height);
+        r.kind = source + " " + std::to_string(size.width) + "x" + std::to_string(size.height);
         if (order != RayOrder::rows) r.kind += std::string(" (") + order_name(order) + ")";
         r.rays = in_order(testkit::primary_rays(support::frame_box(box, size.width, size.height)), size.width,
                           size.height, order);
+        if (source == "shadow") r.rays = shadow_rays(scene, r.rays, light_of(box));
+        if (r.rays.empty()) throw Failure("--rays shadow: no primary ray hits the mesh, so there are no shadow rays");
     } else if (source == "random") {
         const std::uint64_t n = args.integer("--count", std::uint64_t{1} << 20, 1, std::uint64_t{1} << 27);
         const std::uint64_t seed = args.integer("--seed", 1, 0, UINT64_MAX);
@@ -437,8 +465,9 @@ int cmd_bench(const std::vector<std::string>& args) {
         {"MESH"},
         0,
         "Benchmark the build and single-threaded traversal on MESH (default: the built-in scene).",
-        {{"--rays", "", "primary|random|RAYS.bin", "ray set (default primary)"},
-         {"--size", "", "WxH", "primary rays: image size (default 1024x1024)"},
+        {{"--rays", "", "primary|shadow|random|RAYS.bin",
+          "ray set (default primary; shadow: from each primary hit to a point light, time them with --any-hit)"},
+         {"--size", "", "WxH", "primary and shadow rays: image size (default 1024x1024)"},
          {"--count", "", "N", "random rays: how many (default 1048576)"},
          {"--seed", "", "S", "random rays: generator seed (default 1)"},
          order_option(),
@@ -473,8 +502,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     const std::string ray_source = parsed.string_or("--rays", "primary");
     if (ray_source != "random" && (parsed.find("--count") || parsed.find("--seed")))
         throw UsageError("--count and --seed apply to --rays random only");
-    if (ray_source != "primary" && (parsed.find("--size") || parsed.find("--order")))
-        throw UsageError("--size and --order apply to --rays primary only");
+    if (ray_source != "primary" && ray_source != "shadow" && (parsed.find("--size") || parsed.find("--order")))
+        throw UsageError("--size and --order apply to --rays primary and shadow only");
     const BuildConfig config = build_config_from(parsed);
     std::vector<Query> queries{Query::closest_hit};
     if (parsed.flag("--any-hit")) queries.push_back(Query::any_hit);
@@ -485,7 +514,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     Input input = load_input(parsed.positionals.empty() ? "" : parsed.positionals[0], config, true);
     const support::Mesh& mesh = input.mesh;
     support::BuiltScene& scene = input.scene;
-    const Rays rays = bench_rays(parsed, support::bounds_of(mesh.triangles));
+    const Rays rays = bench_rays(parsed, scene);
     const TreeSummary tree = summarize(scene, input.config);
     std::vector<BuildRun> builds;
     if (!input.from_image()) builds.push_back(time_builds(scene, config, repeat, mesh.name, tree.bytes));
