@@ -32,7 +32,10 @@ int cmd_render(const std::vector<std::string>& args) {
         "the image's minimum to its 99th percentile (viridis: dark blue low, yellow high; higher\n"
         "counts share the top color and the legend's top label reads N+), with a legend bar in the\n"
         "bottom-left corner. Steps are inner nodes plus leaves entered (what the step bounds limit);\n"
-        "tests are ray/triangle intersection tests. --cost applies to --shade cost only."};
+        "tests are ray/triangle intersection tests. --cost applies to --shade cost only.\n"
+        "--packets W traces W consecutive pixels of a row as one packet (the image is the same as\n"
+        "recursive-direction's); with --shade cost each pixel's work is its ray's alone, traced as a\n"
+        "packet of one."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
