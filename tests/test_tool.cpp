@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -352,6 +354,17 @@ TEST_F(ToolTest, BenchPacketsRunBesideTheReference) {
     EXPECT_NE(peer.out.find("\"who\": \"embree-8\""), std::string::npos) << peer.out;
     EXPECT_NE(peer.out.find("\"cpu_speed_vs_embree_same_width\""), std::string::npos) << peer.out;
     EXPECT_NE(peer.err.find("vs embree-N"), std::string::npos) << peer.err;
+    // rtcIntersect8 answers every ray as rtcIntersect1 does: the same hit % and agreement.
+    std::map<std::string, std::vector<std::string>> columns;  // who -> hit %, agreement
+    std::istringstream table(peer.err);
+    for (std::string line; std::getline(table, line);) {
+        std::istringstream words(line);
+        std::vector<std::string> w{std::istream_iterator<std::string>(words), {}};
+        if (w.size() > 5 && w[1] == "closest-hit" && (w[0] == "embree" || w[0] == "embree-8"))
+            columns[w[0]] = std::vector<std::string>(w.begin() + 4, w.end());
+    }
+    ASSERT_EQ(columns.size(), 2u) << peer.err;
+    EXPECT_EQ(columns["embree-8"], columns["embree"]) << peer.err;
 }
 
 // Packets change how rays are traced, never what they hit: the same image.

@@ -146,6 +146,9 @@ void trace_packets(RTCScene scene, std::span<const Ray> rays, Query query, std::
             rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
         }
         if (any) {
+            // The default (incoherent) context: the coherent flag made no difference on the
+            // dragon's tiled primary rays (rtcIntersect16 / rtcIntersect1: 1.57x and 1.46x
+            // without, 1.60x and 1.50x with, alternating runs).
             RTCIntersectContext context;
             rtcInitIntersectContext(&context);
             if (query == Query::any_hit)
