@@ -33,15 +33,15 @@
 // its single-ray traversal enters. Stack bound: pending entries are far children of
 // distinct ancestors, so at most tree.depth of them.
 //
-// The lane loops are plain loops over arrays of Lanes floats, written so that compilers
-// can vectorize them (no branch inside); the Cortex-M build runs them as scalar loops.
-// Explicit SIMD per ISA is not written yet (docs/variants/packets.md).
+// The classification at inner nodes runs four lanes at a time with SSE2 on x86-64
+// (detail/packet_crossing_sse2.hpp); the portable loops are what the Cortex-M build runs.
 #pragma once
 #include <bit>
 #include <cstdint>
 #include <span>
 #include <utility>
 
+#include "kdtrav/detail/packet_crossing_sse2.hpp"
 #include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/detail/stacks.hpp"
 
@@ -159,9 +159,10 @@ KDTRAV_INLINE constexpr LaneMask lane_bits(const std::int32_t (&flags)[Lanes]) {
     return m;
 }
 
+// The portable classification, any number of lanes.
 template <std::uint32_t Lanes>
-KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& rays, const Node& node,
-                                                                const LaneIntervals<Lanes>& t, LaneMask active) {
+KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_portable(const PacketRays<Lanes>& rays, const Node& node,
+                                                                   const LaneIntervals<Lanes>& t, LaneMask active) {
     float d[Lanes];
     split_distances(rays, node.axis(), node.split(), d);
     PacketCrossing<Lanes> c;
@@ -178,6 +179,29 @@ KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_lanes(const PacketRays
     c.near = lane_bits(near) & active;
     c.far = lane_bits(far) & active;
     return c;
+}
+
+// cross_split for every lane: SSE2 four lanes at a time on x86-64
+// (detail/packet_crossing_sse2.hpp), the portable loop elsewhere; the same bits either way.
+template <std::uint32_t Lanes>
+KDTRAV_INLINE PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& rays, const Node& node,
+                                                      const LaneIntervals<Lanes>& t, LaneMask active) {
+#if defined(KDTRAV_PACKET_SSE2)
+    if constexpr (Lanes % 4 == 0) {
+        const int a = node.axis();
+        PacketCrossing<Lanes> c;
+        for (std::uint32_t k = 0; k < Lanes; k += 4) {
+            const Crossing4 q = cross_split_4(node.split(), rays.org[a] + k, rays.inv_dir[a] + k, rays.divisor[a] + k,
+                                              t.t0 + k, t.t1 + k, c.near_t1 + k, c.far_t0 + k);
+            c.near |= q.near << k;
+            c.far |= q.far << k;
+        }
+        c.near &= active;
+        c.far &= active;
+        return c;
+    }
+#endif
+    return cross_split_portable(rays, node, t, active);
 }
 
 // The walk of one octant group. `lanes` holds one QueryContext per lane (query_context.hpp),
