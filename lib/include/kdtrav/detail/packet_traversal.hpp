@@ -204,12 +204,12 @@ KDTRAV_INLINE PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& r
     return cross_split_portable(rays, node, t, active);
 }
 
-// The walk of one octant group. `lanes` holds one QueryContext per lane (query_context.hpp),
+// The walk of one octant group. lanes[i] is the QueryContext of lane i (query_context.hpp),
 // `active` the lanes of the group whose root interval is not empty; the walk returns once
 // no lane of `needed` has work left (every lane, or the one lane a single-ray query asks
 // about), with each lane's best hit in its context.
 template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
-void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* lanes,
+void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* const* lanes,
                  LaneIntervals<Lanes> t, LaneMask active, LaneMask needed) {
     using Entry = PacketEntry<Lanes>;
     FixedStack<Entry, StackCapacity> stack;
@@ -219,7 +219,7 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
     while (true) {
         Node node = tree.nodes[index];
         while (!node.is_leaf()) {
-            for_each_lane(active, [&](std::uint32_t i) { lanes[i].observer.inner_node(index); });
+            for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(index); });
             const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
             const std::uint32_t left = index + 1, right = node.right_child();
             const bool neg = negative[node.axis()];
@@ -237,7 +237,7 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
                         e.t.t1[i] = t.t1[i];
                     }
                     stack.push(e, no_events);
-                    for_each_lane(e.lanes, [&](std::uint32_t i) { lanes[i].observer.stack_depth(stack.size()); });
+                    for_each_lane(e.lanes, [&](std::uint32_t i) { lanes[i]->observer.stack_depth(stack.size()); });
                 }
                 index = near_child;
                 for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
@@ -246,8 +246,8 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
             node = tree.nodes[index];
         }
         for_each_lane(active, [&](std::uint32_t i) {
-            lanes[i].visit_leaf(index, node, t.t0[i], t.t1[i]);
-            if (lanes[i].done()) live &= ~(LaneMask{1} << i);
+            lanes[i]->visit_leaf(index, node, t.t0[i], t.t1[i]);
+            if (lanes[i]->done()) live &= ~(LaneMask{1} << i);
         });
         if ((live & needed) == 0) return;
         // The next entry some lane still needs: one whose cell may hold a hit no farther
@@ -257,7 +257,7 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
             const Entry e = stack.pop();
             LaneMask m = e.lanes & live;
             for_each_lane(m, [&](std::uint32_t i) {
-                if (e.t.t0[i] > lanes[i].best.t) m &= ~(LaneMask{1} << i);
+                if (e.t.t0[i] > lanes[i]->best.t) m &= ~(LaneMask{1} << i);
             });
             if ((m & needed) != 0) {
                 index = e.node;
@@ -297,6 +297,42 @@ private:
           contexts{Context{tree, rays[I], intersector.for_ray(rays[I]), observers[I], initial_hit(rays[I])}...} {}
 };
 
+// Walks one octant group of a packet. A group of at most four lanes of a wider packet (the
+// common case for incoherent rays, which fall into up to eight octants) is gathered into a
+// four-lane walk, so that its classification costs four lanes instead of all of them; each
+// lane's arithmetic is the same at any width, so its answer and its events are too.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
+                const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
+    if constexpr (Lanes > 4) {
+        if (std::popcount(group) <= 4) {
+            PacketRays<4> narrow{};
+            LaneIntervals<4> t{{1.0f, 1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 0.0f}};  // unused lanes: empty
+            Context* map[4] = {};
+            LaneMask narrow_group = 0, narrow_needed = 0;
+            std::uint32_t k = 0;
+            for_each_lane(group, [&](std::uint32_t i) {
+                for (int a = 0; a < 3; ++a) {
+                    narrow.org[a][k] = rays.org[a][i];
+                    narrow.inv_dir[a][k] = rays.inv_dir[a][i];
+                    narrow.divisor[a][k] = rays.divisor[a][i];
+                }
+                t.t0[k] = root.t0[i];
+                t.t1[k] = root.t1[i];
+                map[k] = contexts + i;
+                narrow_group |= LaneMask{1} << k;
+                narrow_needed |= ((needed >> i) & 1u) << k;
+                ++k;
+            });
+            walk_packet<4, StackCapacity>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
+            return;
+        }
+    }
+    Context* map[Lanes];
+    for (std::uint32_t i = 0; i < Lanes; ++i) map[i] = contexts + i;
+    walk_packet<Lanes, StackCapacity>(tree, rays, negative, map, root, group, needed);
+}
+
 // Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
 // lane's root interval, then one walk per octant group that holds a wanted lane. Lane i
 // reports its events to *lane_observers[i] (none when null); hits[i] is its answer for
@@ -325,7 +361,7 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
             if (octants[i] == octants[first]) group |= LaneMask{1} << i;
         });
         const bool negative[3] = {(octants[first] & 1u) != 0, (octants[first] & 2u) != 0, (octants[first] & 4u) != 0};
-        walk_packet<Lanes, StackCapacity>(tree, soa, negative, query.contexts, root, group, group & wanted);
+        walk_group<Lanes, StackCapacity>(tree, soa, root, negative, query.contexts, group, group & wanted);
         pending &= ~group;
     }
     for (std::uint32_t i = 0; i < Lanes; ++i) hits[i] = query.contexts[i].best;
