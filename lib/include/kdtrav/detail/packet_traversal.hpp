@@ -294,7 +294,7 @@ private:
     PacketQuery(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
                 Observer* const (&lane_observers)[Lanes], std::integer_sequence<std::uint32_t, I...>)
         : observers{LaneObserver<Observer>{lane_observers[I]}...},
-          contexts{Context{tree, rays[I], intersector.for_ray(rays[I]), observers[I], initial_hit(rays[I])}...} {}
+          contexts{make_query<Q>(tree, rays[I], intersector, observers[I])...} {}
 };
 
 // Walks one octant group of a packet. A group of at most four lanes of a wider packet (the
