@@ -10,6 +10,7 @@ add_library(kdtrav STATIC
   src/rope_trees.cpp
   src/ropes.cpp
   src/tree.cpp
+  src/treelets.cpp
 )
 # The name consumers link, the same under add_subdirectory and find_package.
 add_library(kdtrav::kdtrav ALIAS kdtrav)
