@@ -61,7 +61,8 @@ struct LayoutCheck {
         const Node node = tree.nodes[index];
         ++seen[index];
         if (position & kTreeletLeaf) {
-            if (!node.is_leaf() || (position & ~kTreeletLeaf) != index)
+            const bool empty = (position & kTreeletEmpty) != 0;
+            if (!node.is_leaf() || (position & kTreeletIndex) != index || empty != (node.reference_count() == 0))
                 fail("node " + std::to_string(index) + ": leaf link " + std::to_string(position & ~kTreeletLeaf));
             return;
         }

@@ -62,6 +62,10 @@ std::span<std::byte> align64(std::span<std::byte> aux) {
 
 constexpr std::size_t kAlignmentSlack = 63;
 
+constexpr std::uint32_t leaf_position(const Node& leaf, std::uint32_t index) {
+    return kTreeletLeaf | (leaf.reference_count() == 0 ? kTreeletEmpty : 0u) | index;
+}
+
 // The block rooted at canonical inner node `root`. Slots are filled top-down (heap order
 // puts parents first); a link to a child block holds the child's canonical index until
 // link_blocks() replaces it.
@@ -77,7 +81,7 @@ TreeletBlock fill_block(const TreeView& tree, std::uint32_t root) {
         if (index == kUnusedLink) continue;  // below a leaf
         const Node node = tree.nodes[index];
         if (node.is_leaf()) {
-            b.link[kFirstLink[s]] = kTreeletLeaf | index;
+            b.link[kFirstLink[s]] = leaf_position(node, index);
             continue;
         }
         b.split[s] = node.split();
@@ -89,7 +93,8 @@ TreeletBlock fill_block(const TreeView& tree, std::uint32_t root) {
             if (slot < kTreeletSlots)
                 node_of[slot] = child;
             else
-                b.link[slot - kTreeletSlots] = tree.nodes[child].is_leaf() ? kTreeletLeaf | child : child;
+                b.link[slot - kTreeletSlots] =
+                    tree.nodes[child].is_leaf() ? leaf_position(tree.nodes[child], child) : child;
         }
     }
     return b;

@@ -67,9 +67,9 @@ struct TreeletTraversal {
 
     KDTRAV_INLINE static void prefetch_position(const TreeView& tree, const TreeletLayout& layout,
                                                 std::uint32_t position) {
-        if (position & kTreeletLeaf)
-            prefetch(tree.nodes.data() + (position & ~kTreeletLeaf));
-        else
+        if (position & kTreeletLeaf) {
+            if (!(position & kTreeletEmpty)) prefetch(tree.nodes.data() + (position & kTreeletIndex));
+        } else
             prefetch(layout.blocks.data() + (position >> 3));
     }
 
@@ -81,8 +81,8 @@ struct TreeletTraversal {
         float t0 = interval.lo, t1 = interval.hi;
         while (true) {
             while (!(position & kTreeletLeaf)) position = descend_block(q, layout, pre, position, t0, t1, stack);
-            const std::uint32_t leaf = position & ~kTreeletLeaf;
-            q.visit_leaf(leaf, q.tree.nodes[leaf], t0, t1);
+            const std::uint32_t leaf = position & kTreeletIndex;
+            q.visit_leaf(leaf, (position & kTreeletEmpty) ? Node::leaf(0, 0) : q.tree.nodes[leaf], t0, t1);
             if (q.done()) return;
             // The next cell that may still hold a hit no farther than the best one.
             NodeInterval next;

@@ -15,7 +15,9 @@
 //
 // A link is a position: block << 3 (the root slot of another block), or kTreeletLeaf |
 // the canonical index of a leaf, whose 8-byte node in the canonical tree holds the
-// reference range (the leaf node is read once per visit, as every variant reads it).
+// reference range (read once per visit, as every variant reads it). An empty leaf's link
+// also carries kTreeletEmpty, so that the walk does not fetch a node to learn that
+// there is nothing to test: most leaves a ray visits are empty (dragon: 8 of 9).
 // Link words no descent reaches are kUnusedLink. The 8-byte tree stays the canonical and
 // firmware format; this layout is derived from it and refers back to it.
 //
@@ -42,8 +44,12 @@ inline constexpr std::uint32_t kTreeletLevels = 3;
 inline constexpr std::uint32_t kTreeletSlots = 7;  // inner-node slots per block
 inline constexpr std::uint32_t kTreeletLinks = 8;
 
-// A position: a block's slot (block << 3 | slot) or, with this bit, a canonical leaf.
+// A position: a block's slot (block << 3 | slot) or, with this bit, a canonical leaf;
+// an empty leaf also has kTreeletEmpty (canonical indices are below 2^30, kMaxNodes).
 inline constexpr std::uint32_t kTreeletLeaf = 1u << 31;
+inline constexpr std::uint32_t kTreeletEmpty = 1u << 30;
+inline constexpr std::uint32_t kTreeletIndex = kTreeletEmpty - 1;  // a leaf position's canonical index
+static_assert(kMaxNodes <= kTreeletEmpty, "canonical indices leave bits 30 and 31 free");
 inline constexpr std::uint32_t kUnusedLink = 0xFFFFFFFFu;  // a leaf index no tree has
 // block << 3 stays below kTreeletLeaf.
 inline constexpr std::uint32_t kMaxTreeletBlocks = 1u << 28;
