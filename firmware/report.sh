@@ -229,8 +229,9 @@ END {
       (i > 1 ? "," : ""), name[i], num(code[s]), num(stack[s]), mean[i], worst[i], worst_ray[i] > json
     if (name[i] != "brute-force" && code[s] != "" && (best_code < 0 || code[s] + 0 < best_code)) { best_code = code[s] + 0; smallest = name[i] }
     # The 1 KiB target is for one ray; the stack of a packet variant holds an interval per lane
-    # per level (docs/variants/packets.md), and its row in the table says how much.
-    if (name[i] !~ /^packet-/ && stack[s] + 0 > worst_stack) { worst_stack = stack[s] + 0; deepest = name[i] }
+    # per level (docs/variants/packets.md), that of a stream variant the state of K rays
+    # (docs/variants/streams.md), and their rows in the table say how much.
+    if (name[i] !~ /^(packet|stream)-/ && stack[s] + 0 > worst_stack) { worst_stack = stack[s] + 0; deepest = name[i] }
     if (name[i] == "recursive-direction") { rd_mean = mean[i]; rd_worst = worst[i] }
   }
   printf "\n  ],\n  \"c_api_firmware_flash\": [" > json

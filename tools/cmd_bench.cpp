@@ -471,9 +471,9 @@ int cmd_bench(const std::vector<std::string>& args) {
          {"--count", "", "N", "random rays: how many (default 1048576)"},
          {"--seed", "", "S", "random rays: generator seed (default 1)"},
          order_option(),
-         {"--variant", "", "NAME|all",
-          "variant to time (default all, or recursive-direction with --packets; all skips brute force on large "
-          "inputs)"},
+         {"--variant", "", "NAME[,NAME...]|all",
+          "variants to time, in registry order (default all, or recursive-direction with --packets; all skips "
+          "brute force on large inputs)"},
          packets_option("also time the packet variants of these widths (a comma list: --packets 4,8,16); with "
                         "--peer, Embree's rtcIntersectN of each width too"),
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
@@ -493,7 +493,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     const int repeat = static_cast<int>(parsed.integer("--repeat", 5, 1, 1000));
     const std::vector<int> widths = packet_widths_from(parsed, true);
     const std::string variant = parsed.string_or("--variant", widths.empty() ? "all" : default_variant_name());
-    if (variant != "all") require_variant(variant);
+    const std::vector<std::string> chosen = variant == "all" ? std::vector<std::string>{} : variant_list(variant);
     std::vector<std::string> packet_variants;
     for (const int w : widths) packet_variants.push_back(packet_variant_name(w));
     const bool with_peer = parsed.choice("--peer", {"embree"}, "") == "embree";
@@ -524,7 +524,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     std::vector<Hit> reference;
     for_each_variant([&]<class V>() {
         const bool packet = std::find(packet_variants.begin(), packet_variants.end(), V::name) != packet_variants.end();
-        if (variant != "all" && variant != V::name && !packet) return;
+        const bool named = std::find(chosen.begin(), chosen.end(), V::name) != chosen.end();
+        if (variant != "all" && !named && !packet) return;
         const double pairs = static_cast<double>(rays.rays.size()) * static_cast<double>(mesh.triangles.size());
         if (variant == "all" && std::is_same_v<V, BruteForce> && pairs > kBruteForceBudget) {
             notes.push_back(std::string(V::name) + " skipped (" + count(static_cast<std::uint64_t>(pairs)) +

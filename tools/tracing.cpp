@@ -29,6 +29,23 @@ std::string variant_from(const ParsedArgs& args) {
     return name;
 }
 
+std::vector<std::string> variant_list(std::string_view text) {
+    std::vector<std::string> names;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t comma = text.find(',', start);
+        const std::string name(
+            text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+        if (name.empty()) throw UsageError("--variant: empty name in the list '" + std::string(text) + "'");
+        require_variant(name);
+        if (std::find(names.begin(), names.end(), name) != names.end())
+            throw UsageError("--variant: " + name + " given twice");
+        names.push_back(name);
+        if (comma == std::string_view::npos) return names;
+        start = comma + 1;
+    }
+}
+
 OptionSpec packets_option(const std::string& help) { return {"--packets", "", "4|8|16", help}; }
 
 std::vector<int> packet_widths_from(const ParsedArgs& args, bool many) {

@@ -25,6 +25,9 @@ void require_variant(std::string_view name);
 // --variant NAME, shared by the commands that trace; checked with require_variant.
 OptionSpec variant_option();
 std::string variant_from(const ParsedArgs& args);
+// The names of a comma list "a,b" given to --variant, each checked with require_variant;
+// UsageError for an empty item or a name given twice.
+std::vector<std::string> variant_list(std::string_view text);
 
 // --packets W: shorthand for the packet variant of width W, "packet-W" (W = 4, 8 or 16).
 OptionSpec packets_option(const std::string& help);
@@ -76,6 +79,8 @@ void trace_rays(const typename V::Data& data, std::span<const Triangle> triangle
         for (std::size_t k = 0; k < n; ++k) tail[k] = i + k < rays.size() ? rays[i + k] : kPaddingRay;
         trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(tail), std::span<Hit, n>(tail_hits), observer);
         std::copy(tail_hits, tail_hits + (rays.size() - i), hits.begin() + static_cast<std::ptrdiff_t>(i));
+    } else if constexpr (StreamVariant<V>) {
+        (void)trace_stream<V, Q>(data, triangles, rays, hits, observer);  // ok: as many hits as rays
     } else {
         for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = kdtrav::trace<V, Q>(data, triangles, rays[i], observer);
     }

@@ -9,6 +9,7 @@
 #include "kdtrav/mesh.hpp"
 #include "kdtrav/observer.hpp"
 #include "kdtrav/packet.hpp"
+#include "kdtrav/stream.hpp"
 #include "kdtrav/registry.hpp"
 #include "kdtrav/self_check.hpp"
 #include "kdtrav/trace.hpp"

@@ -25,6 +25,7 @@
 #include "kdtrav/variants/short_stack.hpp"
 #include "kdtrav/variants/sparse_boxes.hpp"
 #include "kdtrav/variants/stack_spilling.hpp"
+#include "kdtrav/variants/stream.hpp"
 #include "kdtrav/variants/treelet_direction.hpp"
 
 namespace kdtrav {
@@ -37,7 +38,7 @@ struct VariantList {
 using Variants =
     VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart, ShortStackPushdown,
                 StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless, Branchless2v, RecursiveDirection2v, Ropes,
-                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, Packet4, Packet8, Packet16>;
+                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, Packet4, Packet8, Packet16, Stream4, Stream8>;
 
 static_assert(
     []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),
