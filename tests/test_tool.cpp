@@ -246,6 +246,13 @@ TEST_F(ToolTest, UsageErrorsExitTwoWithAMessage) {
         {"bench @MESH --rays random --order tiles", "--order"},
         {"bench @MESH --order diagonal", "--order"},
         {"rays @MESH --kind random -o r.bin --order tiles", "--order"},
+        {"trace @MESH --rays r.bin --out h.bin --threads 0", "--threads: '0' is not an integer in [1, 256]"},
+        {"trace @MESH --rays r.bin --out h.bin --threads two", "--threads: 'two'"},
+        {"bench @MESH --threads 257", "--threads: '257'"},
+        {"bench @MESH --threads -1", "--threads"},
+        {"bench @MESH --variant stream-8,nope", "unknown variant 'nope'"},
+        {"bench @MESH --variant stream-8,,ropes", "empty name"},
+        {"bench @MESH --variant ropes,ropes", "ropes given twice"},
     };
     for (const auto& c : cases) {
         std::string args = c[0];
@@ -365,6 +372,37 @@ TEST_F(ToolTest, BenchPacketsRunBesideTheReference) {
     }
     ASSERT_EQ(columns.size(), 2u) << peer.err;
     EXPECT_EQ(columns["embree-8"], columns["embree"]) << peer.err;
+}
+
+// Threads and streams change how rays are traced, never what they hit: the hit files of
+// 1, 2 and 3 threads are byte-identical, for a single-ray, a packet and a stream variant,
+// on more rays than one thread's chunk (tools/tracing.hpp, kThreadChunk).
+TEST_F(ToolTest, TraceHitsDoNotDependOnThreads) {
+    const std::string mesh = quoted(write_mesh());
+    ASSERT_EQ(run("rays " + mesh + " --kind random --count 10001 --seed 3 -o rays.bin").status, 0);
+    ASSERT_EQ(run("trace " + mesh + " --rays rays.bin -o reference.bin --variant recursive-direction").status, 0);
+    const std::string expected = read_file(path("reference.bin"));
+    ASSERT_EQ(expected.size(), 10001u * 8);
+    for (const char* variant : {"recursive-direction", "packet-8", "stream-4", "stream-8"})
+        for (const char* threads : {"1", "2", "3"})
+            for (const char* query : {"", " --any-hit"}) {
+                const std::string out = std::string("hits-") + variant + "-" + threads + ".bin";
+                const ToolRun r = run("trace " + mesh + " --rays rays.bin -o " + out + " --variant " + variant +
+                                      " --threads " + threads + query + " --json");
+                ASSERT_EQ(r.status, 0) << variant << " " << threads << ": " << r.err;
+                EXPECT_NE(r.out.find(std::string("\"threads\": ") + threads), std::string::npos) << r.out;
+                if (*query) continue;
+                EXPECT_TRUE(read_file(path(out)) == expected) << variant << " on " << threads << " threads";
+            }
+    const ToolRun bench = run("bench " + mesh +
+                              " --size 40x30 --repeat 1 --threads 2 --any-hit --variant "
+                              "recursive-direction,stream-8 --json");
+    ASSERT_EQ(bench.status, 0) << bench.err;
+    EXPECT_NE(bench.out.find("\"threads\": 2"), std::string::npos) << bench.out;
+    EXPECT_NE(bench.err.find("2 threads"), std::string::npos) << bench.err;
+    EXPECT_NE(bench.out.find("\"who\": \"stream-8\""), std::string::npos) << bench.out;
+    EXPECT_EQ(bench.out.find("\"who\": \"ropes\""), std::string::npos) << "the list narrows the set";
+    EXPECT_EQ(bench.err.find("differ"), std::string::npos) << bench.err;
 }
 
 // Packets change how rays are traced, never what they hit: the same image.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// kdtrav bench: build time and single-threaded traversal speed, the median of K runs,
+// kdtrav bench: build time and traversal speed (one thread, or --threads N), the median of K runs,
 // with per-ray statistics from a separate, untimed pass (TraversalStats), and
 // optionally Embree 3 on the same rays in the same run. CPU time leads every figure: on
 // a shared machine it is the one that does not include waiting for a core.
@@ -193,7 +193,7 @@ Rays bench_rays(const ParsedArgs& args, const support::BuiltScene& scene) {
 // K timed passes (NullObserver) and one statistics pass per query kind.
 template <class V>
 void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, const std::vector<Query>& queries,
-                   int repeat, std::vector<Hit>& reference, std::vector<QueryRun>& out) {
+                   int repeat, unsigned threads, std::vector<Hit>& reference, std::vector<QueryRun>& out) {
     const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
     std::vector<Hit> hits(rays.size());
     PassProgress progress(V::name, queries.size() * (1 + repeat));
@@ -231,10 +231,9 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             p.step_bound = V::max_steps(prepared.data);
             run.per_ray = p;
             progress.pass_done();
-            NullObserver null;
             for (int k = 0; k < repeat; ++k) {
                 run.time.add(
-                    bench::time_of([&] { trace_rays<V, Q>(prepared.data, scene.triangles, rays, hits, null); }));
+                    bench::time_of([&] { trace_rays_on<V, Q>(threads, prepared.data, scene.triangles, rays, hits); }));
                 progress.pass_done();
             }
         });
@@ -336,12 +335,13 @@ std::string agreement_text(const QueryRun& r, std::size_t rays) {
     return s;
 }
 
-void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, const TreeSummary& tree,
-                  const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs, bool with_peer,
-                  bool with_packets, const std::vector<std::string>& notes) {
+void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, unsigned threads,
+                  const TreeSummary& tree, const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs,
+                  bool with_peer, bool with_packets, const std::vector<std::string>& notes) {
     const std::size_t n = rays.rays.size();
     out << "kdtrav bench: " << mesh.name << " (" << count(mesh.triangles.size()) << " triangles), " << count(n)
-        << " rays (" << rays.kind << "), 1 thread, median of " << repeat << "\n\n";
+        << " rays (" << rays.kind << "), " << threads << (threads == 1 ? " thread" : " threads") << ", median of "
+        << repeat << "\n\n";
     Table b({"build", "cpu s", "wall s", "bytes", "bytes/tri", "cpu time vs kdtrav"});
     const bool built = !builds.empty() && !builds.front().who.starts_with("embree");
     const double kd_build = built ? builds.front().time.cpu() : 0.0;
@@ -406,14 +406,14 @@ void write_samples(JsonWriter& j, const Samples& s) {
     j.end_array();
 }
 
-void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, const TreeSummary& tree,
-                const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs,
+void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, unsigned threads,
+                const TreeSummary& tree, const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs,
                 const std::vector<std::string>& notes) {
     const std::size_t n = rays.rays.size();
     JsonWriter j(out);
     begin_document(j, "bench");
     j.field("mesh", mesh.name).field("triangles", mesh.triangles.size());
-    j.field("rays", n).field("ray_kind", rays.kind).field("repeat", repeat).field("threads", 1);
+    j.field("rays", n).field("ray_kind", rays.kind).field("repeat", repeat).field("threads", threads);
     write_tree_summary(j, tree);
     j.key("builds").begin_array();
     for (const BuildRun& b : builds) {
@@ -464,7 +464,7 @@ int cmd_bench(const std::vector<std::string>& args) {
         "bench",
         {"MESH"},
         0,
-        "Benchmark the build and single-threaded traversal on MESH (default: the built-in scene).",
+        "Benchmark the build and traversal on MESH (default: the built-in scene), on one thread unless --threads.",
         {{"--rays", "", "primary|shadow|random|RAYS.bin",
           "ray set (default primary; shadow: from each primary hit to a point light, time them with --any-hit)"},
          {"--size", "", "WxH", "primary and shadow rays: image size (default 1024x1024)"},
@@ -477,6 +477,7 @@ int cmd_bench(const std::vector<std::string>& args) {
          packets_option("also time the packet variants of these widths (a comma list: --packets 4,8,16); with "
                         "--peer, Embree's rtcIntersectN of each width too"),
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
+         threads_option(),
          {"--any-hit", "", "", "also time any-hit queries"},
          {"--peer", "", "embree", "trace the same rays with Embree 3 (robust flag off and on)"},
          method_option(),
@@ -484,13 +485,16 @@ int cmd_bench(const std::vector<std::string>& args) {
         "Timed passes use NullObserver; per-ray statistics come from a separate pass with TraversalStats.\n"
         "--packets W runs packet-W besides the --variant set, whose default becomes recursive-direction (the\n"
         "reference every packet lane must equal bit for bit); --variant all runs every variant once.\n"
-        "Packets are consecutive rays: --order tiles makes primary-ray packets coherent; random rays are not."};
+        "Packets are consecutive rays: --order tiles makes primary-ray packets coherent; random rays are not.\n"
+        "--threads N traces kdtrav's timed passes on N threads (cpu Mrays/s then counts the CPU time of all of\n"
+        "them; wall Mrays/s shows the scaling); builds, the statistics pass and Embree stay on one thread."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
         return kExitOk;
     }
     const int repeat = static_cast<int>(parsed.integer("--repeat", 5, 1, 1000));
+    const unsigned threads = threads_from(parsed);
     const std::vector<int> widths = packet_widths_from(parsed, true);
     const std::string variant = parsed.string_or("--variant", widths.empty() ? "all" : default_variant_name());
     const std::vector<std::string> chosen = variant == "all" ? std::vector<std::string>{} : variant_list(variant);
@@ -532,7 +536,7 @@ int cmd_bench(const std::vector<std::string>& args) {
                             " ray/triangle tests per pass); name it with --variant to run it");
             return;
         }
-        bench_variant<V>(scene, rays.rays, queries, repeat, reference, runs);
+        bench_variant<V>(scene, rays.rays, queries, repeat, threads, reference, runs);
     });
     if (with_peer) bench_embree(scene, rays.rays, queries, widths, repeat, reference, builds, runs);
     if (with_peer) notes.push_back(bench::embree_description() + ", device threads=1, default build quality");
@@ -541,8 +545,9 @@ int cmd_bench(const std::vector<std::string>& args) {
         notes.push_back(
             "packet variants: per-ray means are each packet's counters over its rays; stack and steps "
             "max are per packet");
-    print_tables(text_stream(parsed), mesh, rays, repeat, tree, builds, runs, with_peer, !widths.empty(), notes);
-    if (wants_json(parsed)) print_json(std::cout, mesh, rays, repeat, tree, builds, runs, notes);
+    print_tables(text_stream(parsed), mesh, rays, repeat, threads, tree, builds, runs, with_peer, !widths.empty(),
+                 notes);
+    if (wants_json(parsed)) print_json(std::cout, mesh, rays, repeat, threads, tree, builds, runs, notes);
     return kExitOk;
 }
 

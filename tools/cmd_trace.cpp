@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// kdtrav trace MESH --rays RAYS.bin --out HITS.bin: batch tracing, one hit record per ray
-// in ray order (support/ray_file.hpp).
+// kdtrav trace MESH --rays RAYS.bin --out HITS.bin [--threads N]: batch tracing, one hit
+// record per ray in ray order (support/ray_file.hpp).
 #include <iostream>
 
 #include "args.hpp"
@@ -24,10 +24,12 @@ int cmd_trace(const std::vector<std::string>& args) {
           "hit file to write: 8-byte records t:float32 prim:uint32, prim 0xFFFFFFFF on a miss", true},
          variant_option(),
          {"--any-hit", "", "", "any-hit queries: stop at the first hit found (t and prim of that hit)"},
+         threads_option(),
          method_option(),
          json_option()},
         "prim is the triangle's index in mesh file order. Malformed rays (NaN or infinite components, a zero\n"
-        "direction, tmin > tmax or tmin < 0) are answered as misses."};
+        "direction, tmin > tmax or tmin < 0) are answered as misses. The hits do not depend on --threads; a\n"
+        "stream variant (stream-K) traces each thread's rays K at a time."};
     const ParsedArgs parsed = parse_args(spec, args);
     if (parsed.help) {
         print_help(spec, std::cout);
@@ -37,6 +39,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     const std::string out_path = parsed.required("--out");
     const std::string variant = variant_from(parsed);
     const Query query = parsed.flag("--any-hit") ? Query::any_hit : Query::closest_hit;
+    const unsigned threads = threads_from(parsed);
 
     std::vector<Ray> rays;
     std::string error;
@@ -45,7 +48,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     const support::Mesh& mesh = input.mesh;
     const support::BuiltScene& scene = input.scene;
     std::vector<Hit> hits;
-    const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits);
+    const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits, threads);
     if (!support::write_hits(out_path, hits, error)) throw Failure(error);
 
     // check_ray names the rays every variant answers with a miss; the first one is
@@ -62,6 +65,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     if (malformed)
         t.add_row({"malformed rays (misses)", count(malformed) + ", the first is ray " + count(first_malformed)});
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
+    t.add_row({"threads", count(threads)});
     t.add_row({"build time", input.from_image() ? "none (tree image)" : fixed(scene.build_seconds, 3) + " s wall"});
     t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
     t.add_row(
@@ -71,7 +75,8 @@ int cmd_trace(const std::vector<std::string>& args) {
     if (wants_json(parsed)) {
         JsonWriter j(std::cout);
         begin_document(j, "trace").field("mesh", mesh.name).field("triangles", mesh.triangles.size());
-        j.field("variant", variant).field("query", query_name(query)).field("rays", rays.size());
+        j.field("variant", variant).field("query", query_name(query)).field("threads", threads);
+        j.field("rays", rays.size());
         j.field("hits", found).field("malformed_rays", malformed).field("build_wall_seconds", scene.build_seconds);
         j.field("trace_cpu_seconds", seconds.cpu).field("trace_wall_seconds", seconds.wall);
         j.field("cpu_mrays_per_second", mrays(seconds.cpu)).field("wall_mrays_per_second", mrays(seconds.wall));

@@ -12,8 +12,9 @@
 namespace kdtrav::tool {
 
 enum class RayOrder {
-    rows,   // row-major, top row first (testkit::primary_rays)
-    tiles,  // 8x8 pixel tiles in row-major order, the pixels of a tile in Z (Morton) order
+    rows,      // row-major, top row first (testkit::primary_rays)
+    tiles,     // 8x8 pixel tiles in row-major order, the pixels of a tile in Z (Morton) order
+    shuffled,  // a fixed random permutation: the same rays with no coherence between neighbours
 };
 
 // In tile order, every 4 consecutive rays starting at a multiple of 4 are a 2x2 pixel
@@ -24,7 +25,7 @@ inline constexpr int kTileSide = 8;
 // The rays of a width x height image, given row-major, in `order`.
 std::vector<Ray> in_order(std::span<const Ray> rows, int width, int height, RayOrder order);
 
-// --order rows|tiles, for the commands that make primary rays.
+// --order rows|tiles|shuffled, for the commands that make primary rays.
 OptionSpec order_option();
 RayOrder order_from(const ParsedArgs& args);
 const char* order_name(RayOrder order);

@@ -75,16 +75,25 @@ std::string packet_variant_name(int width) {
     return name;
 }
 
+OptionSpec threads_option() {
+    return {
+        "--threads", "", "N",
+        "threads tracing rays (default 1, at most " + std::to_string(kMaxThreads) + "); the hits do not depend on it"};
+}
+
+unsigned threads_from(const ParsedArgs& args) {
+    return static_cast<unsigned>(args.integer("--threads", 1, 1, kMaxThreads));
+}
+
 bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
-                           std::span<const Ray> rays, std::vector<Hit>& hits) {
+                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads) {
     require_variant(variant);
     hits.assign(rays.size(), Hit{});
     bench::Seconds seconds;
     with_variant(variant, [&]<class V>() {
         const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
-        NullObserver observer;
         with_query(query, [&]<Query Q>() {
-            seconds = bench::time_of([&] { trace_rays<V, Q>(prepared.data, scene.triangles, rays, hits, observer); });
+            seconds = bench::time_of([&] { trace_rays_on<V, Q>(threads, prepared.data, scene.triangles, rays, hits); });
         });
     });
     return seconds;

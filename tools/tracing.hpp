@@ -4,9 +4,11 @@
 // run-time query kind into the compile-time one.
 #pragma once
 #include <algorithm>
+#include <atomic>
 #include <span>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "args.hpp"
@@ -61,7 +63,8 @@ constexpr std::size_t group_size() {
 // command times. Observer is NullObserver for timed passes. A packet variant traces
 // consecutive groups of V::lanes rays as one packet each (so the ray order decides how
 // coherent its packets are); a short last group is padded with malformed rays, which
-// miss and whose hits are dropped, so every ray goes through trace_packet.
+// miss and whose hits are dropped, so every ray goes through trace_packet. A stream
+// variant traces the whole span as one stream (trace_stream).
 inline constexpr Ray kPaddingRay{{0, 0, 0}, {1, 0, 0}, 1.0f, 0.0f};  // tmin > tmax: malformed, a miss
 
 template <class V, Query Q, class Observer>
@@ -80,11 +83,43 @@ void trace_rays(const typename V::Data& data, std::span<const Triangle> triangle
         trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(tail), std::span<Hit, n>(tail_hits), observer);
         std::copy(tail_hits, tail_hits + (rays.size() - i), hits.begin() + static_cast<std::ptrdiff_t>(i));
     } else if constexpr (StreamVariant<V>) {
-        (void)trace_stream<V, Q>(data, triangles, rays, hits, observer);  // ok: as many hits as rays
+        if (trace_stream<V, Q>(data, triangles, rays, hits, observer) != Status::ok)
+            throw Failure("internal error: fewer hits than rays for " + std::string(V::name));
     } else {
         for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = kdtrav::trace<V, Q>(data, triangles, rays[i], observer);
     }
 }
+
+// Traces like trace_rays, on `threads` threads that take chunks of kThreadChunk rays in
+// turn (whole packets: the same packets as on one thread), each with its own
+// NullObserver. The library keeps no global state and the prepared data is read-only, so
+// the hits do not depend on the thread count. One thread traces the whole span at once.
+inline constexpr std::size_t kThreadChunk = 4096;  // a multiple of every packet width
+
+template <class V, Query Q>
+void trace_rays_on(unsigned threads, const typename V::Data& data, std::span<const Triangle> triangles,
+                   std::span<const Ray> rays, std::span<Hit> hits) {
+    static_assert(kThreadChunk % group_size<V>() == 0, "a chunk holds whole packets");
+    NullObserver observer;
+    if (threads <= 1) return trace_rays<V, Q>(data, triangles, rays, hits, observer);
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+        NullObserver own;
+        for (std::size_t first; (first = next.fetch_add(kThreadChunk)) < rays.size();) {
+            const std::size_t n = std::min(kThreadChunk, rays.size() - first);
+            trace_rays<V, Q>(data, triangles, rays.subspan(first, n), hits.subspan(first, n), own);
+        }
+    };
+    std::vector<std::thread> workers;
+    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(work);
+    work();
+    for (std::thread& w : workers) w.join();
+}
+
+// --threads N (1 to kMaxThreads, default 1), shared by the commands that trace batches.
+inline constexpr unsigned kMaxThreads = 256;
+OptionSpec threads_option();
+unsigned threads_from(const ParsedArgs& args);
 
 // Calls f.template operator()<Q>() with the compile-time query kind for `query`.
 template <class F>
@@ -97,11 +132,11 @@ void with_query(Query query, F&& f) {
 
 constexpr const char* query_name(Query q) { return q == Query::any_hit ? "any-hit" : "closest-hit"; }
 
-// Prepares the named variant (UsageError if unknown) and traces every ray, single
-// threaded, into hits (resized). Returns the CPU and wall time spent tracing
-// (preparation excluded).
+// Prepares the named variant (UsageError if unknown) and traces every ray on `threads`
+// threads (trace_rays_on) into hits (resized). Returns the CPU time (of all threads) and
+// the wall time spent tracing (preparation excluded).
 bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
-                           std::span<const Ray> rays, std::vector<Hit>& hits);
+                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads = 1);
 
 // Traces every ray closest-hit with the named variant, each with its own TraversalStats:
 // the work of every single ray (the cost heat map). Untimed; the hits are discarded.
