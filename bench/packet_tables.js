@@ -33,13 +33,19 @@ const table = (head, rows) => {
     p();
 };
 const kdtravWho = (w) => (w === 1 ? "recursive-direction" : `packet-${w}`);
+const entryWho = (w) => `packet-entry-${w}`;
 const embreeWho = (w) => (w === 1 ? "embree" : `embree-${w}`);
 const speed = (b, who, q) => b.traversal.find((t) => t.who === who && t.query === q)?.cpu_mrays_per_second;
-const best = (b, whoOf, q) =>
-    [1, ...widths].map((w) => ({ w, v: speed(b, whoOf(w), q) })).filter((e) => e.v).sort((a, c) => c.v - a.v)[0];
+const run = (b, who, q) => b.traversal.find((t) => t.who === who && t.query === q);
+// The fastest of `whos` (names), as {who, v}.
+const fastest = (b, whos, q) =>
+    whos.map((who) => ({ who, v: speed(b, who, q) })).filter((e) => e.v).sort((a, c) => c.v - a.v)[0];
+const kdtravAll = [1, ...widths].map(kdtravWho).concat(widths.map(entryWho));
+const embreePackets = widths.map(embreeWho);
+const pct = (part, whole) => (whole > 0 ? f((100 * part) / whole, 1) + "%" : "-");
 
 const csv = ["scene,rays,query,who,width,cpu_mrays_per_second"];
-const speedRows = [], ratioRows = [], agreeRows = [];
+const speedRows = [], ratioRows = [], agreeRows = [], entryRows = [];
 let first = null;
 for (const s of scenes)
     for (const r of raySets) {
@@ -54,13 +60,24 @@ for (const s of scenes)
             // One curve's rows adjacent (the plot draws a line through adjacent rows only).
             for (const w of [1, ...widths]) csv.push([s, r, q, "kdtrav", w, speed(b, kdtravWho(w), q)].join(","));
             for (const w of [1, ...widths]) csv.push([s, r, q, "embree", w, speed(b, embreeWho(w), q)].join(","));
+            for (const w of widths) csv.push([s, r, q, "kdtrav-entry", w, speed(b, entryWho(w), q)].join(","));
             const rd = speed(b, kdtravWho(1), q);
-            const kb = best(b, kdtravWho, q), eb = best(b, (w) => (w === 1 ? "none" : embreeWho(w)), q);
+            const kb = fastest(b, kdtravAll, q), eb = fastest(b, embreePackets, q);
             ratioRows.push([...label, ...widths.map((w) => x(speed(b, kdtravWho(w), q) / rd)),
                 ...widths.map((w) => x(speed(b, kdtravWho(w), q) / speed(b, embreeWho(w), q))),
-                `${x(kb.v / eb.v)} (${kdtravWho(kb.w)} / ${embreeWho(eb.w)})`]);
-            const diff = widths.map((w) => b.traversal.find((t) => t.who === kdtravWho(w) && t.query === q)?.agreement?.differ);
+                kb && eb ? `${x(kb.v / eb.v)} (${kb.who} / ${eb.who})` : "-"]);
+            const diff = [...widths.map(kdtravWho), ...widths.map(entryWho)].map((who) => run(b, who, q)?.agreement?.differ);
             agreeRows.push([...label, ...diff.map((d) => (d === undefined ? "-" : d === 0 ? "identical" : `${d} differ`))]);
+            // Entry-point search: packet-entry-N against packet-N and Embree's N, and the
+            // inner nodes it skips (per_packet, from the untimed pass).
+            const skipped = (w) => {
+                const pp = run(b, entryWho(w), q)?.per_packet;
+                return pp ? [pct(pp.skipped_nodes, pp.classified_nodes + pp.skipped_nodes),
+                    pct(pp.lane_inner_nodes_skipped, pp.lane_inner_nodes)] : ["-", "-"];
+            };
+            entryRows.push([...label, ...widths.map((w) => x(speed(b, entryWho(w), q) / speed(b, kdtravWho(w), q))),
+                ...widths.map((w) => x(speed(b, entryWho(w), q) / speed(b, embreeWho(w), q))),
+                ...widths.flatMap(skipped)]);
         }
     }
 fs.writeFileSync(csvFile, csv.join("\n") + "\n");
@@ -75,12 +92,21 @@ p();
 table(["scene", "rays", "recursive-direction", "packet-4", "packet-8", "packet-16", "embree 1", "embree 4", "embree 8",
     "embree 16"], speedRows);
 p("Ratios: packet-N / recursive-direction, packet-N / Embree rtcIntersectN of the same N, and kdtrav's best " +
-    "configuration (any of the four) / Embree's best packet width:");
+    "configuration (any of the seven, packet-entry-N included) / Embree's best packet width:");
 p();
 table(["scene", "rays", "p4 / rd", "p8 / rd", "p16 / rd", "p4 / e4", "p8 / e8", "p16 / e16", "best / Embree best packet"],
     ratioRows);
-p("Per-ray hits of packet-N against recursive-direction's in the same process (t bits and prim; any-hit: hit or miss):");
+p("Entry-point search (packet-entry-N, docs/variants/packets.md): its speed against packet-N and against Embree's " +
+    "rtcIntersectN (rtcOccludedN) of the same N, and the share of the inner nodes a packet enters that the search " +
+    "steps over without classifying its lanes (node %; without the search, each is one classification of all N " +
+    "lanes) and the share of the lanes' inner-node steps it covers (lane %), from the untimed pass:");
 p();
-table(["scene", "rays", "packet-4", "packet-8", "packet-16"], agreeRows);
+table(["scene", "rays", "pe4 / p4", "pe8 / p8", "pe16 / p16", "pe4 / e4", "pe8 / e8", "pe16 / e16", "node % (4)",
+    "lane % (4)", "node % (8)", "lane % (8)", "node % (16)", "lane % (16)"], entryRows);
+p("Per-ray hits of packet-N and packet-entry-N against recursive-direction's in the same process (t bits and prim; " +
+    "any-hit: hit or miss):");
+p();
+table(["scene", "rays", "packet-4", "packet-8", "packet-16", "packet-entry-4", "packet-entry-8", "packet-entry-16"],
+    agreeRows);
 p("![speed per packet size](packets.png)");
 process.stdout.write(lines.join("\n") + "\n");

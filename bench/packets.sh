@@ -4,7 +4,8 @@
 # bunny and the default scene, primary rays (in tile order, so that packets are coherent),
 # shadow rays (one per primary hit, to a point light; timed closest-hit and any-hit) and
 # random rays, each set in one `kdtrav bench` process that times recursive-direction,
-# packet-4/8/16, Embree's rtcIntersect1 and rtcIntersect4/8/16 (rtcOccluded for any-hit)
+# packet-4/8/16, packet-entry-4/8/16 (entry-point search), Embree's rtcIntersect1 and
+# rtcIntersect4/8/16 (rtcOccluded for any-hit)
 # on the same rays in the same order. Then bench/packet_tables.js makes the tables and a
 # CSV from the JSON, gnuplot (bench/plot_packets.gp) draws docs/packets.png, and the
 # tables replace what lies between the "packets.sh" markers of docs/results.md.
@@ -72,7 +73,7 @@ stage_bench() {
         for r in primary shadow random; do
             # shellcheck disable=SC2046 # rays_of's words are separate options
             run "$kdtrav" bench "$(mesh_of "$s")" $(rays_of "$r" "$s") --variant recursive-direction \
-                --packets 4,8,16 --peer embree --repeat "$REPEAT" --json >"$OUT/packets-$s-$r.json" \
+                --packets 4,8,16 --entry --peer embree --repeat "$REPEAT" --json >"$OUT/packets-$s-$r.json" \
                 2>"$OUT/packets-$s-$r.txt"
         done
     done

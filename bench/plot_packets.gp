@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # docs/packets.png from the CSV of bench/packet_tables.js: speed (Mrays/s, median CPU
 # time, log axis) per packet size (1 = single rays: recursive-direction and
-# rtcIntersect1), kdtrav solid and Embree dashed, one colour per scene, one panel per ray
+# rtcIntersect1), kdtrav solid, kdtrav with entry-point search (packet-entry-N) dotted and
+# Embree dashed, one colour per scene, one panel per ray
 # set (primary and random rays closest-hit, shadow rays any-hit).
 #
 # Run by bench/packets.sh, which sets
@@ -32,9 +33,11 @@ panel(rays, query, title) = sprintf('set title "%s"; plot ' . \
     'for [i=1:3] csv using 5:(curve("%s", "%s", word(scenes, i), "kdtrav")) with linespoints lw 2 pt 7 ' . \
     'lc rgb word(colours, i) dt 1 title word(scenes, i) . " kdtrav", ' . \
     'for [i=1:3] csv using 5:(curve("%s", "%s", word(scenes, i), "embree")) with linespoints lw 2 pt 5 ' . \
-    'lc rgb word(colours, i) dt 2 title word(scenes, i) . " Embree"', title, rays, query, rays, query)
+    'lc rgb word(colours, i) dt 2 title word(scenes, i) . " Embree", ' . \
+    'for [i=1:3] csv using 5:(curve("%s", "%s", word(scenes, i), "kdtrav-entry")) with linespoints lw 1 pt 6 ' . \
+    'lc rgb word(colours, i) dt 3 title word(scenes, i) . " kdtrav entry"', title, rays, query, rays, query, rays, query)
 
-set multiplot layout 1,3 title "Packet tracing: kdtrav packet-N (1 = recursive-direction) and Embree rtcIntersectN / rtcOccludedN (1 = rtcIntersect1), 1 thread" font ",14"
+set multiplot layout 1,3 title "Packet tracing: kdtrav packet-N (1 = recursive-direction), packet-entry-N, and Embree rtcIntersectN / rtcOccludedN (1 = rtcIntersect1), 1 thread" font ",14"
 eval panel("primary", "closest-hit", "primary rays, 8x8 tiles, closest hit")
 eval panel("shadow", "any-hit", "shadow rays, any hit")
 eval panel("random", "closest-hit", "random rays, closest hit")

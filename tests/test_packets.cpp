@@ -7,20 +7,30 @@
 // the fuzzers) already trace every ray of theirs as a lane of a packet of companions
 // (detail/packet_companions.hpp). This file checks the packet entry point itself, on
 // packets as users make them: coherent ones (neighbouring pixels), incoherent ones
-// (random and hazard rays, several octants per packet) and packets with malformed lanes.
+// (random and hazard rays, several octants per packet) and packets with malformed lanes;
+// and the entry-point search of the packet-entry variants: tiles of pinhole cameras
+// outside and inside the scenes, with the eye on split planes and in flat cells, rays
+// through vertices and edges, packets of shadow rays from many origins, and the
+// comparisons of its proof at their edge cases (docs/variants/packets.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "camera.hpp"
 #include "kdtrav/observer.hpp"
 #include "kdtrav/packet.hpp"
 #include "kdtrav/registry.hpp"
 #include "testkit/describe.hpp"
 #include "testkit/rays.hpp"
 #include "testkit/reference.hpp"
+#include "testkit/rng.hpp"
 #include "testkit/scenes.hpp"
 #include "testkit/trees.hpp"
 #include "testkit/variant_types.hpp"
@@ -36,18 +46,19 @@ constexpr const char* query_label(Query q) { return q == Query::any_hit ? "any h
 
 template <class V>
 class Packets : public ::testing::Test {};
-using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16>;
+using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16, EntryPacket4, EntryPacket8, EntryPacket16>;
 TYPED_TEST_SUITE(Packets, PacketTypes, testkit::VariantTestName);
 
 // Traces rays in consecutive packets of V::lanes (a short tail is left out) and each ray
 // alone with recursive-direction; every lane must agree bit for bit, and the packet's
-// events must add up to the single-ray ones.
+// events must add up to the single-ray ones. Returns the packets' work.
 template <class V, Query Q>
-void expect_lanes_agree(const TestTree& t, std::span<const Ray> rays, const std::string& what) {
+PacketStats expect_lanes_agree(const TestTree& t, std::span<const Ray> rays, const std::string& what) {
     const auto packet = prepared<V>(t.tree());
     const auto single = prepared<RecursiveDirection>(t.tree());
     const std::span<const Triangle> triangles(t.triangles);
-    TraversalStats packet_work, single_work;
+    PacketStats packet_work;
+    TraversalStats single_work;
     std::size_t mismatches = 0;
     for (std::size_t first = 0; first + V::lanes <= rays.size(); first += V::lanes) {
         const std::span<const Ray, V::lanes> lanes(rays.data() + first, V::lanes);
@@ -65,6 +76,7 @@ void expect_lanes_agree(const TestTree& t, std::span<const Ray> rays, const std:
     EXPECT_EQ(packet_work.leaves, single_work.leaves) << what << ", " << query_label(Q);
     EXPECT_EQ(packet_work.primitive_tests, single_work.primitive_tests) << what << ", " << query_label(Q);
     EXPECT_LE(packet_work.stack_high_water, t.tree().depth) << what;
+    return packet_work;
 }
 
 template <class V>
@@ -150,12 +162,280 @@ TYPED_TEST(Packets, RepeatedRaysAndEveryOctantInOnePacket) {
     expect_lanes_agree_both<TypeParam>(t, rays, "octants and repeats");
 }
 
+// ENTRY-POINT SEARCH (packet-entry-4/8/16). Besides each lane's answer and events (which
+// expect_lanes_agree checks), the packet's own work: the entry search only skips nodes
+// the plain walk classifies, so on the same packets classified + skipped of packet-entry-W
+// equals classified of packet-W, and the skipped lane steps are some of the lanes' steps.
+
+template <class V>
+class EntrySearch : public ::testing::Test {};
+using EntryTypes = ::testing::Types<EntryPacket4, EntryPacket8, EntryPacket16>;
+TYPED_TEST_SUITE(EntrySearch, EntryTypes, testkit::VariantTestName);
+
+// The plain packet variant of the same width.
+template <class V>
+using PlainPacket = PacketT<V::lanes>;
+
+template <class V>
+PacketStats packet_work(const TestTree& t, std::span<const Ray> rays) {
+    const auto p = prepared<V>(t.tree());
+    PacketStats work;
+    for (std::size_t first = 0; first + V::lanes <= rays.size(); first += V::lanes) {
+        Hit hits[V::lanes];
+        trace_packet<V>(p.data, std::span<const Triangle>(t.triangles),
+                        std::span<const Ray, V::lanes>(rays.data() + first, V::lanes), std::span<Hit, V::lanes>(hits),
+                        work);
+    }
+    return work;
+}
+
+// Every lane as recursive-direction, closest and any hit, and the work accounted for;
+// returns the nodes skipped (closest hit).
+template <class V>
+std::uint64_t expect_entry_exact(const TestTree& t, std::span<const Ray> rays, const std::string& what) {
+    const PacketStats entry = expect_lanes_agree<V, Query::closest_hit>(t, rays, what);
+    expect_lanes_agree<V, Query::any_hit>(t, rays, what);
+    const PacketStats plain = packet_work<PlainPacket<V>>(t, rays);
+    EXPECT_EQ(plain.packet_skipped, 0u) << what;
+    EXPECT_EQ(entry.packet_classified + entry.packet_skipped, plain.packet_classified) << what;
+    EXPECT_LE(entry.lane_nodes_skipped, entry.inner_nodes) << what;
+    EXPECT_LE(entry.lane_nodes_skipped, entry.packet_skipped * V::lanes) << what;
+    EXPECT_GE(entry.lane_nodes_skipped, entry.packet_skipped) << what;  // a skipped node has a lane
+    return entry.packet_skipped;
+}
+
+// A camera at `eye` looking along `forward`, tan_half the tangent of half its field of view.
+support::Camera camera_at(const Vec3& eye, const Vec3& forward, float tan_half, int width, int height) {
+    const Vec3 f = forward * (1.0f / std::sqrt(dot(forward, forward)));
+    const Vec3 helper = std::abs(f[1]) < 0.9f ? Vec3{0.0f, 1.0f, 0.0f} : Vec3{1.0f, 0.0f, 0.0f};
+    Vec3 right = cross(f, helper);
+    right = right * (tan_half / std::sqrt(dot(right, right)));
+    Vec3 up = cross(right, f);
+    up = up * (tan_half / std::sqrt(dot(up, up)));
+    support::Camera c;
+    c.eye = eye;
+    c.forward = f;
+    c.right = right;
+    c.up = up;
+    c.width = width;
+    c.height = height;
+    return c;
+}
+
+// The camera's rays tile after tile (as `kdtrav bench --order tiles`): one packet per tile
+// of V::lanes pixels, 2x2, 4x2 or 4x4.
+template <class V>
+std::vector<Ray> tile_rays(const support::Camera& c) {
+    constexpr int w = V::lanes == 4 ? 2 : 4, h = static_cast<int>(V::lanes) / w;
+    std::vector<Ray> rays;
+    for (int ty = 0; ty + h <= c.height; ty += h)
+        for (int tx = 0; tx + w <= c.width; tx += w)
+            for (int y = ty; y < ty + h; ++y)
+                for (int x = tx; x < tx + w; ++x) rays.push_back(support::camera_ray(c, x, y));
+    return rays;
+}
+
+// Eyes inside the scene: the box's center, then the point moved onto the split plane of
+// each node on its way down (so that it lies on the planes of all its ancestors), and the
+// center of every flat cell (zero width on some axis) of the tree, up to `max_flat`.
+std::vector<Vec3> inner_eyes(const TreeView& tree, std::size_t max_flat, std::size_t& flat_found) {
+    std::vector<Vec3> eyes;
+    Vec3 p = (tree.bounds.lo + tree.bounds.hi) * 0.5f;
+    eyes.push_back(p);
+    for (std::uint32_t i = 0, depth = 0; !tree.nodes[i].is_leaf() && depth < 8; ++depth) {
+        const Node n = tree.nodes[i];
+        p[n.axis()] = n.split();
+        eyes.push_back(p);
+        i = depth % 2 ? i + 1 : n.right_child();
+    }
+    struct Cell {
+        std::uint32_t node;
+        Box box;
+    };
+    std::vector<Cell> pending{{0, tree.bounds}};
+    flat_found = 0;
+    while (!pending.empty() && flat_found < max_flat) {
+        const Cell c = pending.back();
+        pending.pop_back();
+        bool flat = false;
+        for (int a = 0; a < 3; ++a) flat = flat || c.box.lo[a] == c.box.hi[a];
+        if (flat) {
+            eyes.push_back((c.box.lo + c.box.hi) * 0.5f);
+            ++flat_found;
+            continue;
+        }
+        const Node n = tree.nodes[c.node];
+        if (n.is_leaf()) continue;
+        Box left = c.box, right = c.box;
+        left.hi[n.axis()] = n.split();
+        right.lo[n.axis()] = n.split();
+        pending.push_back({c.node + 1, left});
+        pending.push_back({n.right_child(), right});
+    }
+    return eyes;
+}
+
+// Pinhole tiles from outside (the tool's framing camera, and a narrow one looking at the
+// center) and from inside every scene: eyes on split planes and in flat cells, looking
+// along an axis, obliquely and backwards, with wide and narrow fields of view. Packets from
+// inside gain the most, so the search must skip nodes there.
+TYPED_TEST(EntrySearch, PinholeTilesAgreeWithRecursiveDirection) {
+    const Vec3 forwards[] = {{1.0f, 0.0f, 0.0f}, {0.3f, 1.0f, 0.2f}, {-0.4f, -0.2f, -1.0f}, {0.0f, 0.0f, 1.0f}};
+    std::uint64_t skipped = 0;
+    std::size_t flat_cells = 0;
+    for (const TestTree& t : scenes()) {
+        const Box& box = t.tree().bounds;
+        const support::Camera outside = support::frame_box(box, 32, 32);
+        skipped += expect_entry_exact<TypeParam>(t, tile_rays<TypeParam>(outside), "framing camera");
+        const Vec3 center = (box.lo + box.hi) * 0.5f;
+        skipped += expect_entry_exact<TypeParam>(
+            t, tile_rays<TypeParam>(camera_at(outside.eye, center - outside.eye, 0.02f, 16, 16)), "narrow outside");
+        std::size_t flat = 0;
+        const std::vector<Vec3> eyes = inner_eyes(t.tree(), 4, flat);
+        flat_cells += flat;
+        for (std::size_t e = 0; e < eyes.size(); ++e)
+            for (const Vec3& f : forwards)
+                for (const float tan_half : {0.5f, 0.05f})
+                    skipped += expect_entry_exact<TypeParam>(
+                        t, tile_rays<TypeParam>(camera_at(eyes[e], f, tan_half, 16, 16)),
+                        "eye " + describe(eyes[e]) + " (eye " + std::to_string(e) + "), forward " + describe(f));
+    }
+    EXPECT_GT(flat_cells, 0u) << "no scene has a flat cell to put an eye in";
+    EXPECT_GT(skipped, 0u) << "the entry search never skipped a node";
+}
+
+// From one eye, outside and inside, rays aimed at the scene's vertices and edge midpoints
+// (grazing triangles, touching cells' corners), neighbouring targets in the same packet.
+TYPED_TEST(EntrySearch, RaysThroughVerticesAndEdges) {
+    for (const TestTree& t : scenes()) {
+        const Box& box = t.tree().bounds;
+        const Vec3 center = (box.lo + box.hi) * 0.5f;
+        for (const Vec3& eye : {support::frame_box(box, 8, 8).eye, center}) {
+            std::vector<Ray> rays;
+            for (std::size_t i = 0; i < t.triangles.size() && rays.size() < 1600; ++i) {
+                const Triangle& tri = t.triangles[i];
+                for (const Vec3& target : {tri.v0, tri.v1, tri.v2, (tri.v0 + tri.v1) * 0.5f, (tri.v1 + tri.v2) * 0.5f,
+                                           (tri.v2 + tri.v0) * 0.5f})
+                    rays.push_back(Ray{eye, target - eye});
+            }
+            expect_entry_exact<TypeParam>(t, rays, "vertices and edges from " + describe(eye));
+        }
+    }
+}
+
+// Shadow rays: from each primary hit of a tile to a point light, so a packet's origins
+// differ (the search bounds them by their range) and its directions converge.
+TYPED_TEST(EntrySearch, ShadowRaysFromManyOrigins) {
+    for (const TestTree& t : scenes()) {
+        const Box& box = t.tree().bounds;
+        const auto single = prepared<RecursiveDirection>(t.tree());
+        const Vec3 size = box.hi - box.lo;
+        for (const Vec3& light : {box.hi + size * 0.5f, box.lo - size * 0.25f, (box.lo + box.hi) * 0.5f}) {
+            std::vector<Ray> rays;
+            for (const Ray& p : tile_rays<TypeParam>(support::frame_box(box, 48, 48))) {
+                const Hit h = trace<RecursiveDirection>(single.data, std::span<const Triangle>(t.triangles), p);
+                if (h.found()) {
+                    const Vec3 at = p.org + p.dir * h.t;
+                    rays.push_back(Ray{at, light - at, 1e-4f, 1.0f});
+                }
+            }
+            expect_entry_exact<TypeParam>(t, rays, "shadow rays to " + describe(light));
+        }
+    }
+}
+
+// The comparisons at their edges. A packet from one eye towards the root's split plane
+// (every lane reaches it at a positive distance): with every tmax equal to the least
+// widened lower end of the lanes' distances, the lane that has it touches the far child in
+// one point (lo == t1) and must enter it, so the node cannot be skipped; with every tmin
+// equal to the greatest widened upper end, the lane that has it touches the near child
+// (t0 == hi). And the eye on the plane with one lane's direction in it (0 on the axis): that
+// lane needs both children (a NaN distance) while the others start beyond the plane.
+TYPED_TEST(EntrySearch, LanesTouchingThePlaneInOnePointStopTheSearch) {
+    std::size_t built = 0;
+    for (const TestTree& t : scenes()) {
+        const Box& box = t.tree().bounds;
+        const Node root = t.tree().nodes[0];
+        if (root.is_leaf()) continue;
+        const int a = root.axis();
+        const float extent = box.hi[a] - box.lo[a];
+        Vec3 eye = (box.lo + box.hi) * 0.5f;
+        eye[a] = root.split() - 0.25f * extent;
+        if (!(eye[a] > box.lo[a])) continue;
+        Vec3 forward{0.2f, 0.3f, 0.1f};
+        forward[a] = 1.0f;
+        std::vector<Ray> rays = tile_rays<TypeParam>(camera_at(eye, forward, 0.3f, 8, 8));
+        for (std::size_t first = 0; first + TypeParam::lanes <= rays.size(); first += TypeParam::lanes) {
+            float least_lo = std::numeric_limits<float>::infinity(), greatest_hi = -least_lo;
+            for (std::uint32_t i = 0; i < TypeParam::lanes; ++i) {
+                const detail::TInterval w =
+                    detail::widen_split_distance(RayPrecomputed(rays[first + i]).distance_to_plane(a, root.split()));
+                least_lo = std::min(least_lo, w.lo);
+                greatest_hi = std::max(greatest_hi, w.hi);
+            }
+            ASSERT_GT(least_lo, 0.0f) << describe(rays[first]);
+            for (std::uint32_t i = 0; i < TypeParam::lanes; ++i) rays[first + i].tmax = least_lo;
+        }
+        expect_entry_exact<TypeParam>(t, rays, "tmax at the far child's touch");
+        for (Ray& r : rays) r.tmax = std::numeric_limits<float>::infinity();
+        for (std::size_t first = 0; first + TypeParam::lanes <= rays.size(); first += TypeParam::lanes) {
+            float greatest_hi = -std::numeric_limits<float>::infinity();
+            for (std::uint32_t i = 0; i < TypeParam::lanes; ++i)
+                greatest_hi = std::max(
+                    greatest_hi,
+                    detail::widen_split_distance(RayPrecomputed(rays[first + i]).distance_to_plane(a, root.split()))
+                        .hi);
+            for (std::uint32_t i = 0; i < TypeParam::lanes; ++i) rays[first + i].tmin = greatest_hi;
+        }
+        expect_entry_exact<TypeParam>(t, rays, "tmin at the near child's touch");
+        eye[a] = root.split();
+        rays = tile_rays<TypeParam>(camera_at(eye, forward, 0.3f, 8, 8));
+        for (std::size_t first = 0; first < rays.size(); first += TypeParam::lanes) {
+            rays[first + 1].dir[a] = 0.0f;
+            for (std::uint32_t i = 0; i < TypeParam::lanes; ++i) rays[first + i].tmin = 1e-3f;
+        }
+        expect_entry_exact<TypeParam>(t, rays, "eye on the plane, a lane in it");
+        ++built;
+    }
+    EXPECT_GT(built, 0u);
+}
+
+// The proof's monotonicity: both ends of widen_split_distance are nondecreasing, on every
+// float of the 2^16 smallest and largest magnitudes (underflow, overflow, infinity) of
+// both signs and on random ones.
+TEST(EntrySearch, WideningIsNondecreasing) {
+    std::vector<float> xs;
+    for (std::uint32_t k = 0; k < (1u << 16); ++k) {
+        xs.push_back(std::bit_cast<float>(k));
+        xs.push_back(std::bit_cast<float>(0x7F800000u - k));
+    }
+    testkit::Rng rng(7);
+    for (int k = 0; k < 1000000; ++k) {
+        const float x = std::bit_cast<float>(rng.bits() & 0x7FFFFFFFu);
+        if (x == x) xs.push_back(x);
+    }
+    const std::size_t n = xs.size();
+    for (std::size_t i = 0; i < n; ++i) xs.push_back(-xs[i]);
+    std::sort(xs.begin(), xs.end());
+    std::size_t bad = 0;
+    for (std::size_t i = 1; i < xs.size(); ++i) {
+        const detail::TInterval p = detail::widen_split_distance(xs[i - 1]), q = detail::widen_split_distance(xs[i]);
+        if ((q.lo < p.lo || q.hi < p.hi) && ++bad <= 5)
+            ADD_FAILURE() << "widen_split_distance decreases from " << testkit::hex(xs[i - 1]) << " to "
+                          << testkit::hex(xs[i]);
+    }
+    EXPECT_EQ(bad, 0u);
+}
+
 TEST(Packets, NamesAndLanesAreRegistered) {
     static_assert(PacketVariant<Packet4> && PacketVariant<Packet8> && PacketVariant<Packet16>);
     static_assert(!PacketVariant<RecursiveDirection>);
     EXPECT_STREQ(Packet4::name, "packet-4");
     EXPECT_STREQ(Packet8::name, "packet-8");
     EXPECT_STREQ(Packet16::name, "packet-16");
+    static_assert(PacketVariant<EntryPacket4> && PacketVariant<EntryPacket8> && PacketVariant<EntryPacket16>);
+    EXPECT_STREQ(EntryPacket4::name, "packet-entry-4");
+    EXPECT_STREQ(EntryPacket16::name, "packet-entry-16");
 }
 
 }  // namespace

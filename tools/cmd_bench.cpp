@@ -86,6 +86,9 @@ struct PerRay {
     double stack_mean = 0;
     std::uint32_t stack_max = 0;
     std::uint64_t steps_max = 0, step_bound = 0;
+    // Packet variants: packets traced, inner nodes their walks classified and those the
+    // entry search stepped over (PacketStats), and the lane steps of the latter.
+    std::uint64_t packets = 0, packet_classified = 0, packet_skipped = 0, lane_skipped = 0, lane_inner = 0;
 };
 
 // How a result compares with the reference (the first variant's closest hits).
@@ -202,7 +205,9 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
         with_query(query, [&]<Query Q>() {
             // The statistics pass runs first and doubles as the warm-up of the timed ones.
             PerRay p;
-            TraversalStats total;
+            // PacketStats for packet variants: TraversalStats and the packet's own work.
+            using Stats = std::conditional_t<PacketVariant<V>, PacketStats, TraversalStats>;
+            Stats total;
             double stack_sum = 0;
             // A group at a time through trace_rays, as the timed passes trace: one ray, or
             // one packet whose counters are the sum of its lanes' (so for packet variants
@@ -211,7 +216,7 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             for (std::size_t i = 0; i < rays.size(); i += group) {
                 if (i % kProgressStride < group) progress.within_pass(double(i) / rays.size());
                 const std::size_t m = std::min(group, rays.size() - i);
-                TraversalStats s;
+                Stats s;
                 trace_rays<V, Q>(prepared.data, scene.triangles, rays.subspan(i, m), std::span(hits).subspan(i, m), s);
                 total.add(s);
                 stack_sum += double(s.stack_high_water) * m;
@@ -229,6 +234,13 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             p.stack_mean = stack_sum / n;
             p.stack_max = total.stack_high_water;
             p.step_bound = V::max_steps(prepared.data);
+            if constexpr (PacketVariant<V>) {
+                p.packets = (rays.size() + group - 1) / group;
+                p.packet_classified = total.packet_classified;
+                p.packet_skipped = total.packet_skipped;
+                p.lane_skipped = total.lane_nodes_skipped;
+                p.lane_inner = total.inner_nodes;
+            }
             run.per_ray = p;
             progress.pass_done();
             for (int k = 0; k < repeat; ++k) {
@@ -335,6 +347,27 @@ std::string agreement_text(const QueryRun& r, std::size_t rays) {
     return s;
 }
 
+double share(double part, double whole) { return whole > 0 ? 100.0 * part / whole : 0.0; }
+
+// The packets' own work: what a packet classified (all lanes at once) and what the entry
+// search of packet-entry-W skipped, as a share of the inner nodes it enters.
+void print_packet_work(std::ostream& out, const std::vector<QueryRun>& runs) {
+    Table t({"per packet (untimed pass)", "query", "packets", "classified", "skipped", "skipped %",
+             "lane steps skipped %"});
+    for (const QueryRun& r : runs) {
+        if (!r.per_ray || r.per_ray->packets == 0) continue;
+        const PerRay& p = *r.per_ray;
+        const double n = double(p.packets), entered = double(p.packet_classified + p.packet_skipped);
+        t.add_row({r.who, query_name(r.query), count(p.packets), fixed(p.packet_classified / n, 2),
+                   fixed(p.packet_skipped / n, 2), fixed(share(double(p.packet_skipped), entered), 2),
+                   fixed(share(double(p.lane_skipped), double(p.lane_inner)), 2)});
+    }
+    t.print(out);
+    out << "  classified: inner nodes a packet's walks classify, all lanes at once; skipped: those the entry\n"
+           "  search steps over (packet-entry-W); skipped % of the inner nodes entered; lane steps: the lanes'\n"
+           "  inner-node steps (the single-ray ones) the entry search covers\n\n";
+}
+
 void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, unsigned threads,
                   const TreeSummary& tree, const std::vector<BuildRun>& builds, const std::vector<QueryRun>& runs,
                   bool with_peer, bool with_packets, const std::vector<std::string>& notes) {
@@ -393,6 +426,7 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
                    count(p.step_bound)});
     }
     s.print(out);
+    if (with_packets) print_packet_work(out, runs);
     for (const std::string& note : notes) out << "note: " << note << "\n";
 }
 
@@ -447,6 +481,12 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
             j.field("rope_follows", p.ropes).field("spills", p.spills).field("stack_mean", p.stack_mean);
             j.field("stack_max", p.stack_max).field("steps_max", p.steps_max).field("step_bound", p.step_bound);
             j.end_object();
+            if (p.packets > 0) {
+                j.key("per_packet").begin_object().field("packets", p.packets);
+                j.field("classified_nodes", p.packet_classified).field("skipped_nodes", p.packet_skipped);
+                j.field("lane_inner_nodes", p.lane_inner).field("lane_inner_nodes_skipped", p.lane_skipped);
+                j.end_object();
+            }
         }
         j.end_object();
     }
@@ -476,6 +516,7 @@ int cmd_bench(const std::vector<std::string>& args) {
           "brute force on large inputs)"},
          packets_option("also time the packet variants of these widths (a comma list: --packets 4,8,16); with "
                         "--peer, Embree's rtcIntersectN of each width too"),
+         {"--entry", "", "", "with --packets: also time packet-entry-W (entry-point search) of each width"},
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
          threads_option(),
          {"--any-hit", "", "", "also time any-hit queries"},
@@ -500,6 +541,13 @@ int cmd_bench(const std::vector<std::string>& args) {
     const std::vector<std::string> chosen = variant == "all" ? std::vector<std::string>{} : variant_list(variant);
     std::vector<std::string> packet_variants;
     for (const int w : widths) packet_variants.push_back(packet_variant_name(w));
+    if (parsed.flag("--entry")) {
+        if (widths.empty()) throw UsageError("--entry needs --packets (the widths of packet-entry-W)");
+        for (const int w : widths) {
+            packet_variants.push_back("packet-entry-" + std::to_string(w));
+            require_variant(packet_variants.back());
+        }
+    }
     const bool with_peer = parsed.choice("--peer", {"embree"}, "") == "embree";
     if (with_peer && !bench::embree_available())
         throw Failure("--peer embree: built without Embree (Embree 3 was not found when the build was configured)");

@@ -10,6 +10,8 @@
 // packet (it is split by octant), but coherent packets (neighbouring pixels of a tile,
 // shadow rays towards one light) are what make packets fast.
 #pragma once
+#include <bit>
+#include <cstdint>
 #include <span>
 
 #include "kdtrav/trace.hpp"
@@ -25,6 +27,32 @@ concept PacketVariant = Variant<V> &&
     { V::lanes } -> std::convertible_to<std::uint32_t>;
     V::template trace_packet<Query::closest_hit>(data, rays, intersector, observer, hits);
     V::template trace_packet<Query::any_hit>(data, rays, intersector, observer, hits);
+};
+
+// TraversalStats (the lanes' events, each as if traced alone) and the packet's own work:
+// the inner nodes its walks classified, all lanes at once, and those the entry search of
+// the packet-entry variants stepped over (the lanes' inner_nodes count both). Without
+// entry search a packet classifies classified + skipped nodes; lane_nodes_skipped sums
+// the active lanes over the skipped nodes.
+struct PacketStats : TraversalStats {
+    std::uint64_t packet_classified = 0;
+    std::uint64_t packet_skipped = 0;
+    std::uint64_t lane_nodes_skipped = 0;
+
+    constexpr void packet_inner_node(std::uint32_t, detail::LaneMask lanes, bool skipped) {
+        if (!skipped) {
+            ++packet_classified;
+            return;
+        }
+        ++packet_skipped;
+        lane_nodes_skipped += static_cast<std::uint64_t>(std::popcount(lanes));
+    }
+    constexpr void add(const PacketStats& o) {
+        TraversalStats::add(o);
+        packet_classified += o.packet_classified;
+        packet_skipped += o.packet_skipped;
+        lane_nodes_skipped += o.lane_nodes_skipped;
+    }
 };
 
 // The answers for a packet of rays with packet variant V prepared (prepare<V>, trace.hpp).

@@ -38,7 +38,8 @@ struct VariantList {
 using Variants =
     VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart, ShortStackPushdown,
                 StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless, Branchless2v, RecursiveDirection2v, Ropes,
-                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, Packet4, Packet8, Packet16, Stream4, Stream8>;
+                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, Packet4, Packet8, Packet16, EntryPacket4,
+                EntryPacket8, EntryPacket16, Stream4, Stream8>;
 
 static_assert(
     []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),

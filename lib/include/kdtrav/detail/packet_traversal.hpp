@@ -86,6 +86,15 @@ struct PacketRays {
     }
 };
 
+// An observer that also wants the packet's own work: packet_inner_node(index, lanes,
+// skipped) once per inner node the packet enters, with the lanes that enter it; skipped
+// when the entry search stepped over it without classifying the lanes. The lanes' own
+// inner_node events are the single-ray ones either way.
+template <class O>
+concept PacketNodeObserver = requires(O& o, std::uint32_t index, LaneMask lanes, bool skipped) {
+    o.packet_inner_node(index, lanes, skipped);
+};
+
 // An observer for one lane: it forwards the lane's events to the caller's observer, or
 // drops them (inner == nullptr). A bounded query's meter (budget.hpp) is forwarded too, so
 // a lane traced with one sees its budget exactly as a single-ray query does.
@@ -109,6 +118,12 @@ struct LaneObserver {
     constexpr void backtrack() {}
     constexpr void rope_follow() {}
     constexpr void spill() {}
+
+    // The packet-level event (PacketNodeObserver), for the observers that count it.
+    constexpr void packet_inner_node(std::uint32_t i, LaneMask lanes, bool skipped) {
+        if constexpr (PacketNodeObserver<Observer>)
+            if (inner) inner->packet_inner_node(i, lanes, skipped);
+    }
 
     constexpr bool leaf_allowed() { return !inner || inner->leaf_allowed(); }
     constexpr bool take_test() { return !inner || inner->take_test(); }
@@ -204,22 +219,119 @@ KDTRAV_INLINE PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& r
     return cross_split_portable(rays, node, t, active);
 }
 
+// ENTRY-POINT SEARCH (Reshetov, Soupikov and Hurley, "Multi-Level Ray Tracing Algorithm",
+// 2005; survey section 4.4). Coherent rays descend the top of the tree together, every
+// lane to the same one child; entry_node finds, once per octant group and from a handful
+// of floats, the deepest node down to which that is certain, and the walk starts there.
+// docs/variants/packets.md ("Entry-point search") has the proof that this changes nothing
+// for any lane; in short:
+// - at a node where a lane needs one child only, the walk passes it the lane's interval
+//   unchanged (near only: t_lo > t1, so min(t1, t_hi) = t1; far only: t0 > t_hi, so
+//   max(t0, t_lo) = t0), pushes nothing and reports only the lane's inner_node, so the
+//   lanes reach the entry node with their root intervals and the same events;
+// - a lane's split distance is fl(fl(s - o) * r), o its origin and r its reciprocal on
+//   the axis, when r is finite (then the product is never NaN and the division is not
+//   taken). fl(s - o) is monotone in o, and fl(x * r) is monotone in x and in r, so the
+//   lane's distance lies between the least and the greatest of the four products of the
+//   ends of the lanes' ranges of s - o and of r; widen_split_distance is nondecreasing at
+//   both ends. So every lane needs only the near child if the widened lower end of the
+//   least product exceeds the latest t1 of the lanes, and only the far child if the
+//   earliest t0 exceeds the widened upper end of the greatest (strictly: equality means
+//   the lane needs both).
+// A packet sharing an origin (pinhole primary rays) has x_lo == x_hi: two distinct
+// products. The search stops at a node on an axis where some lane's reciprocal is not
+// finite (a zero, tiny or huge component, an unbounded origin).
+
+// What the active lanes of a packet have in common: per axis, the range of their
+// origins and of their reciprocal directions; the earliest start and latest end of their
+// intervals.
+struct PacketHull {
+    float org_lo[3], org_hi[3], inv_lo[3], inv_hi[3];
+    bool bounded[3];  // every lane's reciprocal on the axis is finite
+    float t0_min, t1_max;
+};
+
+template <std::uint32_t Lanes>
+constexpr PacketHull packet_hull(const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& t, LaneMask active) {
+    const auto first = static_cast<std::uint32_t>(std::countr_zero(active));
+    PacketHull h{};
+    for (int a = 0; a < 3; ++a) {
+        h.org_lo[a] = h.org_hi[a] = rays.org[a][first];
+        h.inv_lo[a] = h.inv_hi[a] = rays.inv_dir[a][first];
+        h.bounded[a] = true;
+    }
+    h.t0_min = t.t0[first];
+    h.t1_max = t.t1[first];
+    for_each_lane(active, [&](std::uint32_t i) {
+        for (int a = 0; a < 3; ++a) {
+            const float o = rays.org[a][i], r = rays.inv_dir[a][i];
+            h.org_lo[a] = o < h.org_lo[a] ? o : h.org_lo[a];
+            h.org_hi[a] = o > h.org_hi[a] ? o : h.org_hi[a];
+            h.inv_lo[a] = r < h.inv_lo[a] ? r : h.inv_lo[a];
+            h.inv_hi[a] = r > h.inv_hi[a] ? r : h.inv_hi[a];
+            h.bounded[a] = h.bounded[a] && is_finite(r);
+        }
+        h.t0_min = t.t0[i] < h.t0_min ? t.t0[i] : h.t0_min;
+        h.t1_max = t.t1[i] > h.t1_max ? t.t1[i] : h.t1_max;
+    });
+    return h;
+}
+
+// The entry node of an octant group whose active lanes have the root intervals t:
+// descends from the root while every lane certainly needs the same one child, calling
+// step_over(index) for each node it descends through.
+template <std::uint32_t Lanes, class StepOver>
+KDTRAV_INLINE std::uint32_t entry_node(const TreeView& tree, const PacketRays<Lanes>& rays,
+                                       const LaneIntervals<Lanes>& t, LaneMask active, const bool negative[3],
+                                       StepOver&& step_over) {
+    const PacketHull h = packet_hull(rays, t, active);
+    std::uint32_t index = 0;
+    while (true) {
+        const Node node = tree.nodes[index];
+        if (node.is_leaf()) return index;
+        const int a = node.axis();
+        if (!h.bounded[a]) return index;
+        const float x_lo = node.split() - h.org_hi[a], x_hi = node.split() - h.org_lo[a];
+        const float p[4] = {x_lo * h.inv_lo[a], x_lo * h.inv_hi[a], x_hi * h.inv_lo[a], x_hi * h.inv_hi[a]};
+        float least = p[0], greatest = p[0];
+        for (int k = 1; k < 4; ++k) {
+            least = p[k] < least ? p[k] : least;
+            greatest = p[k] > greatest ? p[k] : greatest;
+        }
+        const bool near_only = widen_split_distance(least).lo > h.t1_max;
+        const bool far_only = h.t0_min > widen_split_distance(greatest).hi;
+        if (!near_only && !far_only) return index;
+        step_over(index);
+        // The near child is the left one for a positive direction (cross_split).
+        index = near_only != negative[a] ? index + 1 : node.right_child();
+    }
+}
+
 // The walk of one octant group. lanes[i] is the QueryContext of lane i (query_context.hpp),
 // `active` the lanes of the group whose root interval is not empty; the walk returns once
 // no lane of `needed` has work left (every lane, or the one lane a single-ray query asks
-// about), with each lane's best hit in its context.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+// about), with each lane's best hit in its context. With EntrySearch the walk starts at
+// entry_node's node instead of the root. The packet-level events go to the observer of
+// the lowest lane of `needed`.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch, class Context>
 void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* const* lanes,
                  LaneIntervals<Lanes> t, LaneMask active, LaneMask needed) {
     using Entry = PacketEntry<Lanes>;
     FixedStack<Entry, StackCapacity> stack;
     NullObserver no_events;  // stack depths are reported per lane below
     LaneMask live = active;  // lanes not yet finished (any-hit found, budget spent)
+    auto& packet = lanes[std::countr_zero(needed)]->observer;
     std::uint32_t index = 0;
+    if constexpr (EntrySearch)
+        index = entry_node(tree, rays, t, active, negative, [&](std::uint32_t skipped) {
+            for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(skipped); });
+            packet.packet_inner_node(skipped, active, true);
+        });
     while (true) {
         Node node = tree.nodes[index];
         while (!node.is_leaf()) {
             for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(index); });
+            packet.packet_inner_node(index, active, false);
             const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
             const std::uint32_t left = index + 1, right = node.right_child();
             const bool neg = negative[node.axis()];
@@ -301,7 +413,7 @@ private:
 // common case for incoherent rays, which fall into up to eight octants) is gathered into a
 // four-lane walk, so that its classification costs four lanes instead of all of them; each
 // lane's arithmetic is the same at any width, so its answer and its events are too.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch, class Context>
 void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
                 const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
     if constexpr (Lanes > 4) {
@@ -324,20 +436,22 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                 narrow_needed |= ((needed >> i) & 1u) << k;
                 ++k;
             });
-            walk_packet<4, StackCapacity>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
+            walk_packet<4, StackCapacity, EntrySearch>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
             return;
         }
     }
     Context* map[Lanes];
     for (std::uint32_t i = 0; i < Lanes; ++i) map[i] = contexts + i;
-    walk_packet<Lanes, StackCapacity>(tree, rays, negative, map, root, group, needed);
+    walk_packet<Lanes, StackCapacity, EntrySearch>(tree, rays, negative, map, root, group, needed);
 }
 
 // Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
 // lane's root interval, then one walk per octant group that holds a wanted lane. Lane i
 // reports its events to *lane_observers[i] (none when null); hits[i] is its answer for
-// every lane of `wanted` (other lanes keep a miss or a partial answer).
-template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, class Intersector, class Observer>
+// every lane of `wanted` (other lanes keep a miss or a partial answer). EntrySearch: each
+// walk starts at its octant group's entry node.
+template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch = false, class Intersector,
+          class Observer>
 void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
                  Observer* const (&lane_observers)[Lanes], LaneMask wanted, std::span<Hit, Lanes> hits) {
     PacketQuery<Q, Lanes, Intersector, Observer> query(tree, rays, intersector, lane_observers);
@@ -361,7 +475,7 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
             if (octants[i] == octants[first]) group |= LaneMask{1} << i;
         });
         const bool negative[3] = {(octants[first] & 1u) != 0, (octants[first] & 2u) != 0, (octants[first] & 4u) != 0};
-        walk_group<Lanes, StackCapacity>(tree, soa, root, negative, query.contexts, group, group & wanted);
+        walk_group<Lanes, StackCapacity, EntrySearch>(tree, soa, root, negative, query.contexts, group, group & wanted);
         pending &= ~group;
     }
     for (std::uint32_t i = 0; i < Lanes; ++i) hits[i] = query.contexts[i].best;

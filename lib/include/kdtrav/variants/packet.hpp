@@ -11,6 +11,12 @@
 // diverge from it, and malformed or mixed-sign rays. So every check of a single ray is
 // also a check that the other lanes of its packet cannot change its answer.
 //
+// packet-entry-4, packet-entry-8, packet-entry-16: the same walk from each octant group's
+// entry node (survey section 4.4, Reshetov et al.'s entry-point search): the group skips
+// the top of the tree, where every lane provably takes the same one child, and each
+// lane's answer and events stay exactly recursive-direction's (detail/packet_traversal.hpp,
+// entry_node). Coherent packets (a pinhole camera's tiles) gain; others start at the root.
+//
 // Memory per packet: tree.depth stack entries of 12 + 8 * Lanes bytes (node, lane masks,
 // two intervals per lane). Step bound: the lane's own nodes, at most nodes.size().
 #pragma once
@@ -21,13 +27,14 @@
 
 namespace kdtrav {
 
-template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth, bool EntrySearch = false>
 struct PacketT : detail::StackPreparation<StackCapacity> {
     static_assert(Lanes >= 2 && Lanes <= 32, "a packet has 2 to 32 lanes (one bit each in a LaneMask)");
     using typename detail::StackPreparation<StackCapacity>::Data;
 
     static constexpr std::uint32_t lanes = Lanes;
-    static constexpr const char* name = detail::NumberedName<"packet", Lanes, 0>::value;
+    static constexpr const char* name = EntrySearch ? detail::NumberedName<"packet-entry", Lanes, 0>::value
+                                                    : detail::NumberedName<"packet", Lanes, 0>::value;
 
     // Every lane of the packet; lane i reports its events to `observer`, all to the same one.
     template <Query Q, class Intersector, class Observer>
@@ -35,8 +42,8 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
                              Observer& observer, std::span<Hit, Lanes> hits) {
         Observer* observers[Lanes];
         for (auto& o : observers) o = &observer;
-        detail::trace_lanes<Q, Lanes, StackCapacity>(d.tree, rays, intersector, observers, detail::kAllLanes<Lanes>,
-                                                     hits);
+        detail::trace_lanes<Q, Lanes, StackCapacity, EntrySearch>(d.tree, rays, intersector, observers,
+                                                                  detail::kAllLanes<Lanes>, hits);
     }
 
     // One ray, as a lane of a packet of companions; only its lane reports events.
@@ -46,9 +53,9 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
         Observer* observers[Lanes] = {};
         observers[packet.lane] = &observer;
         Hit hits[Lanes];
-        detail::trace_lanes<Q, Lanes, StackCapacity>(d.tree, std::span<const Ray, Lanes>(packet.rays), intersector,
-                                                     observers, detail::LaneMask{1} << packet.lane,
-                                                     std::span<Hit, Lanes>(hits));
+        detail::trace_lanes<Q, Lanes, StackCapacity, EntrySearch>(
+            d.tree, std::span<const Ray, Lanes>(packet.rays), intersector, observers,
+            detail::LaneMask{1} << packet.lane, std::span<Hit, Lanes>(hits));
         return hits[packet.lane];
     }
 };
@@ -56,5 +63,8 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
 using Packet4 = PacketT<4>;
 using Packet8 = PacketT<8>;
 using Packet16 = PacketT<16>;
+using EntryPacket4 = PacketT<4, kMaxTreeDepth, true>;
+using EntryPacket8 = PacketT<8, kMaxTreeDepth, true>;
+using EntryPacket16 = PacketT<16, kMaxTreeDepth, true>;
 
 }  // namespace kdtrav
