@@ -37,11 +37,10 @@ struct SplitCrossing {
     float far_t0;   // the far child's interval is [far_t0, t1]
 };
 
-KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, const Node& node, std::uint32_t index,
-                                                  float t0, float t1) {
-    const int axis = node.axis();
-    const TInterval t = widen_split_distance(ray.distance_to_plane(axis, node.split()));
-    const std::uint32_t left = index + 1, right = node.right_child();
+// The classification once the widened split distance t of the plane on `axis` is known
+// (cross_split computes it; the treelet walk computes a block's distances together).
+KDTRAV_INLINE constexpr SplitCrossing cross_widened(const RayPrecomputed& ray, int axis, TInterval t,
+                                                    std::uint32_t left, std::uint32_t right, float t0, float t1) {
     const bool negative = ray.dir_negative[axis];
     SplitCrossing c{negative ? right : left, negative ? left : right, false, false, t1, t0};
     c.visit_near = !(t0 > t.hi);
@@ -49,6 +48,13 @@ KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, con
     if (t.hi < t1) c.near_t1 = t.hi;
     if (t.lo > t0) c.far_t0 = t.lo;
     return c;
+}
+
+KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, const Node& node, std::uint32_t index,
+                                                  float t0, float t1) {
+    const int axis = node.axis();
+    const TInterval t = widen_split_distance(ray.distance_to_plane(axis, node.split()));
+    return cross_widened(ray, axis, t, index + 1, node.right_child(), t0, t1);
 }
 
 // The part of [tmin, tmax] inside a closed box, widened like split distances; t0 > t1
