@@ -185,6 +185,13 @@ std::vector<Ray> test_rays(std::uint32_t seed, const TreeView& tree, std::span<c
     std::vector<Ray> rays = testkit::mixed_rays(seed, tree, triangles, count);
     testkit::Rng rng(seed + 1000);
     for (const Ray& r : testkit::random_rays(rng, tree.bounds, count / 4)) rays.push_back(r);
+    // Untrusted direction components (below 2^-100, subnormal): their split distances are
+    // divisions, which the SSE2 planes redo lane by lane.
+    for (std::size_t i = 0; i < count / 8; ++i) {
+        Ray r = rays[i];
+        r.dir[i % 3] = i % 2 ? 0x1p-110f : -1e-40f;
+        rays.push_back(r);
+    }
     for (const Ray& r : testkit::malformed_rays()) rays.push_back(r);
     return rays;
 }
