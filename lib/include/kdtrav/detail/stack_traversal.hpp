@@ -30,49 +30,54 @@ struct DirectionClassifier {
     }
 };
 
-// One query's walk, resumable between two node fetches: the node to enter next, its ray
-// interval, and the pending far children. StackTraversal::walk runs it to the end at once;
-// a stream (detail/stream_traversal.hpp) advances several of them in turn, one node each,
-// so that the fetch of one ray's next node overlaps the others' work.
+// One query's walk, resumable between two node fetches: where it is (a Cursor: the node to
+// enter next and its ray interval) and the pending far children. StackTraversal::walk runs
+// it to the end at once; a stream (detail/stream_traversal.hpp) runs several of them in
+// turns, so that the fetch of one ray's next node overlaps the others' work. descend and
+// leave move a cursor the caller holds in a local, which the compiler keeps in registers.
 template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity>
 class StackWalk {
 public:
     using Entry = typename Entries::Entry;
+    struct Cursor {
+        std::uint32_t node;
+        float t0, t1;
+    };
 
     KDTRAV_INLINE StackWalk(const Ray& ray, TInterval interval)
-        : classify_(ray), entries_(interval.lo), t0_(interval.lo), t1_(interval.hi) {}
+        : classify_(ray), entries_(interval.lo), at_{0, interval.lo, interval.hi} {}
 
-    // The node the walk enters next.
-    constexpr std::uint32_t node() const { return index_; }
+    // Where the walk stopped: the node it enters next.
+    constexpr const Cursor& cursor() const { return at_; }
 
-    // Enters the inner node node() (which is `node`): moves to the child the segment
+    // Enters the inner node c.node (which is `node`): moves c to the child the segment
     // crosses first, pushing the other one if the segment crosses it too.
     template <class Context>
-    KDTRAV_INLINE void descend(Context& q, const RayPrecomputed& pre, const Node& node) {
-        q.observer.inner_node(index_);
-        const SplitCrossing c = classify_(pre, node, index_, t0_, t1_);
+    KDTRAV_INLINE void descend(Context& q, const RayPrecomputed& pre, const Node& node, Cursor& at) {
+        q.observer.inner_node(at.node);
+        const SplitCrossing c = classify_(pre, node, at.node, at.t0, at.t1);
         if (!c.visit_near) {
-            index_ = c.far_child;
-            t0_ = c.far_t0;
+            at.node = c.far_child;
+            at.t0 = c.far_t0;
             return;
         }
         if (c.visit_far) {
             // The far child is usually far away in the depth-first layout; fetching it
             // now hides the cache miss its pop would take.
             prefetch(q.tree.nodes.data() + c.far_child);
-            stack_.push(entries_.far_entry(c, t0_, t1_), q.observer);
+            stack_.push(entries_.far_entry(c, at.t0, at.t1), q.observer);
         }
-        index_ = c.near_child;
-        t1_ = c.near_t1;
+        at.node = c.near_child;
+        at.t1 = c.near_t1;
     }
 
-    // Visits the leaf node() (which is `leaf`), then pops the next cell that may still
-    // hold a hit no farther than the best one. False when the query is complete.
+    // Visits the leaf c.node (which is `leaf`), then moves c to the next cell that may
+    // still hold a hit no farther than the best one. False when the query is complete.
     template <class Context>
-    KDTRAV_INLINE bool leave(Context& q, const Node& leaf) {
-        q.visit_leaf(index_, leaf, t0_, t1_);
+    KDTRAV_INLINE bool leave(Context& q, const Node& leaf, Cursor& at) {
+        q.visit_leaf(at.node, leaf, at.t0, at.t1);
         if (q.done()) return false;
-        entries_.leaf_exit(t1_);
+        entries_.leaf_exit(at.t1);
         Entry next;
         float next_t0;
         do {
@@ -80,18 +85,26 @@ public:
             next = stack_.pop();
             next_t0 = entries_.entry_distance(next);
         } while (next_t0 > q.best.t);
-        index_ = Entries::node(next);
-        t0_ = next_t0;
-        t1_ = Entries::exit_distance(next);
+        at = {Entries::node(next), next_t0, Entries::exit_distance(next)};
         return true;
     }
 
-    // Enters node() whichever kind it is; false when the query is complete.
-    template <class Context>
-    KDTRAV_INLINE bool step(Context& q, const RayPrecomputed& pre) {
-        const Node node = q.tree.nodes[index_];
-        if (node.is_leaf()) return leave(q, node);
-        descend(q, pre, node);
+    // Enters nodes from where the walk stopped while more(from, to) says so for each move
+    // from node `from` to node `to`; then stops before `to`. False when the query is
+    // complete.
+    template <class Context, class More>
+    KDTRAV_INLINE bool run(Context& q, const RayPrecomputed& pre, More more) {
+        Cursor at = at_;
+        while (true) {
+            const std::uint32_t from = at.node;
+            const Node node = q.tree.nodes[from];
+            if (!node.is_leaf())
+                descend(q, pre, node, at);
+            else if (!leave(q, node, at))
+                return false;
+            if (!more(from, at.node)) break;
+        }
+        at_ = at;
         return true;
     }
 
@@ -99,8 +112,7 @@ private:
     Classifier classify_;
     Entries entries_;
     FixedStack<Entry, StackCapacity> stack_;
-    std::uint32_t index_ = 0;
-    float t0_, t1_;
+    Cursor at_;
 };
 
 template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity>
@@ -119,13 +131,14 @@ struct StackTraversal : StackPreparation<StackCapacity> {
     KDTRAV_INLINE static void walk(Context& q, const RayPrecomputed& pre, TInterval interval) {
         const TreeView& tree = q.tree;
         Walk w(q.ray, interval);
+        typename Walk::Cursor at = w.cursor();
         while (true) {
-            Node node = tree.nodes[w.node()];
+            Node node = tree.nodes[at.node];
             while (!node.is_leaf()) {
-                w.descend(q, pre, node);
-                node = tree.nodes[w.node()];
+                w.descend(q, pre, node, at);
+                node = tree.nodes[at.node];
             }
-            if (!w.leave(q, node)) return;
+            if (!w.leave(q, node, at)) return;
         }
     }
 };

@@ -61,19 +61,15 @@ KDTRAV_INLINE bool same_line(const Node* a, const Node* b) {
 
 // One slot's turn: its walk enters nodes while the next one lies in the cache line of the
 // last (a near child is the next node in the depth-first layout, often in the same line),
-// and stops at the first that does not, which it prefetches for the slot's next turn.
+// and stops before the first that does not, which it prefetches for the slot's next turn.
 // False when the slot's ray is complete.
 template <class Slot>
 KDTRAV_INLINE bool take_turn(const Node* nodes, Slot& s) {
-    while (true) {
-        const Node* here = nodes + s.walk.node();
-        if (!s.walk.step(s.query, s.pre)) return false;
-        const Node* next = nodes + s.walk.node();
-        if (!same_line(here, next)) {
-            prefetch(next);
-            return true;
-        }
-    }
+    return s.walk.run(s.query, s.pre, [nodes](std::uint32_t from, std::uint32_t to) {
+        if (same_line(nodes + from, nodes + to)) return true;
+        prefetch(nodes + to);
+        return false;
+    });
 }
 
 // Traces rays[i] into hits[i] for every i, K rays in flight; ray i reports its events to
