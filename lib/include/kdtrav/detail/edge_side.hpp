@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: Apache-2.0
+// The side of a ray on which a triangle edge passes: the sign of the triple product
+//     E(a, b) = d · ((a − o) × (b − o))
+// for the float inputs as given (origin o, direction d, edge vertices a and b), decided
+// exactly. E(b, a) = −E(a, b) exactly, so two triangles sharing an edge always get
+// opposite signs for it: the test built on it is watertight by construction.
+//
+// Filtered (docs/robustness.md section 7): E is evaluated in float, with a static error
+// bound that holds whenever the magnitudes are in a window where no intermediate
+// overflows and underflow cannot matter; the filter decides when |E_float| exceeds the
+// bound. Otherwise exact_side() computes E exactly with expansions of doubles. The
+// exact path is rare (rays within a few ulps of an edge, or magnitudes outside the
+// window), and it is kept out of line, so that its code and stack stay out of the hot
+// loop.
+#pragma once
+#include "kdtrav/detail/expansion.hpp"
+#include "kdtrav/detail/inline.hpp"
+#include "kdtrav/limits.hpp"
+#include "kdtrav/vec3.hpp"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define KDTRAV_COLD [[gnu::noinline, gnu::cold]]
+#else
+#define KDTRAV_COLD
+#endif
+
+namespace kdtrav::detail {
+
+// A triangle vertex relative to the ray origin, rounded to float, and the largest
+// magnitude of its components (the filter's bound is in terms of it).
+struct RelativeVertex {
+    Vec3 p;
+    float max_abs = 0.0f;
+};
+
+KDTRAV_INLINE constexpr RelativeVertex relative_vertex(const Vec3& v, const Vec3& org) {
+    const Vec3 p = v - org;
+    const float mx = abs(p[0]), my = abs(p[1]), mz = abs(p[2]);
+    const float m = mx > my ? mx : my;
+    return {p, m > mz ? m : mz};
+}
+
+// The filter's constants (the proof is docs/robustness.md section 7). With u = 2^-24 and
+// mA, mB the largest magnitudes of the rounded a − o, b − o:
+//   |E_float − E| <= 2·‖d‖₁·mA·mB·(γ₅ + 2u + u²) + (underflow slack)
+//                 <= 14u·(1 + 2^-17)·‖d‖₁·mA·mB     inside the window below,
+// and the computed scale p = fl(fl(mA·mB)·fl(‖d‖₁)) and bound fl(K·p) lose at most five
+// roundings, which the factor (1 + 2^-16) covers.
+inline constexpr float kEdgeFilterFactor = 14.0f * (1.0f + 0x1p-16f) * 0x1p-24f;
+// The window: mA·mB >= 2^-60 and 2^-90 <= p <= 2^100. Below, an underflowing product
+// (absolute error 2^-150) could exceed 2^-35 of the bound; above, a partial sum could
+// overflow.
+inline constexpr float kEdgeFilterMinProduct = 0x1p-60f;
+inline constexpr float kEdgeFilterMinScale = 0x1p-90f;
+inline constexpr float kEdgeFilterMaxScale = 0x1p100f;
+
+// E(a, b) in float, and whether its sign is certainly that of the exact E. A NaN or
+// infinite intermediate leaves the scale outside the window (or NaN), so it is never
+// certain. The factor is a parameter only so that tests can plant a too-small bound.
+struct FilteredSide {
+    float value = 0.0f;
+    bool certain = false;
+};
+
+KDTRAV_INLINE constexpr FilteredSide filtered_side(const Vec3& d, float d_l1, const RelativeVertex& a,
+                                                   const RelativeVertex& b, float factor = kEdgeFilterFactor) {
+    const Vec3& A = a.p;
+    const Vec3& B = b.p;
+    const float cx = A[1] * B[2] - A[2] * B[1];
+    const float cy = A[2] * B[0] - A[0] * B[2];
+    const float cz = A[0] * B[1] - A[1] * B[0];
+    const float value = d[0] * cx + d[1] * cy + d[2] * cz;
+    const float product = a.max_abs * b.max_abs;
+    const float scale = product * d_l1;
+    const bool in_window =
+        product >= kEdgeFilterMinProduct && scale >= kEdgeFilterMinScale && scale <= kEdgeFilterMaxScale;
+    return {value, in_window && abs(value) > factor * scale};
+}
+
+// The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
+// for the barycentrics. Expanded as E = Σ_x d_x·(a×b + b×o + o×a)_x: 18 products of two
+// floats, each exact in double (48 bits), times a float by two_product: 36 doubles whose
+// exact sum is E. Magnitudes stay in [2^-447, 2^384], where every step is exact.
+struct ExactSide {
+    int sign = 0;
+    double estimate = 0.0;
+};
+
+KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
+    Expansion<36> e;
+    const auto add_term = [&e](float f, float g, float dx) {
+        const ExactPair p = two_product(static_cast<double>(f) * static_cast<double>(g), static_cast<double>(dx));
+        e.add(p.lo);
+        e.add(p.hi);
+    };
+    for (int x = 0; x < 3; ++x) {
+        const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
+        if (d[x] == 0.0f) continue;
+        add_term(a[y], b[z], d[x]);
+        add_term(-a[z], b[y], d[x]);
+        add_term(b[y], o[z], d[x]);
+        add_term(-b[z], o[y], d[x]);
+        add_term(o[y], a[z], d[x]);
+        add_term(-o[z], a[y], d[x]);
+    }
+    return {e.sign(), e.estimate()};
+}
+
+}  // namespace kdtrav::detail
