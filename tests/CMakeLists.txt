@@ -77,3 +77,8 @@ if(TARGET test_self_check AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(self_check_fma.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-mfma")
   target_compile_definitions(test_self_check PRIVATE KDTRAV_TEST_FMA_TU)
 endif()
+# test_exact_predicates checks the triangle test's exact arithmetic against GMP rationals.
+if(TARGET test_exact_predicates)
+  find_package(Boost 1.74 REQUIRED)
+  target_link_libraries(test_exact_predicates PRIVATE Boost::headers gmp)
+endif()

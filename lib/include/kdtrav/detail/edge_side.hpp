@@ -40,13 +40,15 @@ KDTRAV_INLINE constexpr RelativeVertex relative_vertex(const Vec3& v, const Vec3
     return {p, m > mz ? m : mz};
 }
 
-// The filter's constants (the proof is docs/robustness.md section 7). With u = 2^-24 and
-// mA, mB the largest magnitudes of the rounded a − o, b − o:
-//   |E_float − E| <= 2·‖d‖₁·mA·mB·(γ₅ + 2u + u²) + (underflow slack)
-//                 <= 14u·(1 + 2^-17)·‖d‖₁·mA·mB     inside the window below,
-// and the computed scale p = fl(fl(mA·mB)·fl(‖d‖₁)) and bound fl(K·p) lose at most five
-// roundings, which the factor (1 + 2^-16) covers.
-inline constexpr float kEdgeFilterFactor = 14.0f * (1.0f + 0x1p-16f) * 0x1p-24f;
+// The filter's constants (the proof is docs/robustness.md section 7). With u = 2^-24,
+// γ(n) = n·u/(1 − n·u), and mA, mB the largest magnitudes of the rounded a − o, b − o:
+//   |E_float − E| <= (2·(γ(5) + 2u + u²) + σ)·‖d‖₁·mA·mB
+// inside the window below, σ < 2^-58 covering underflowing products; the computed scale
+// p = fl(fl(mA·mB)·fl(‖d‖₁)) and the bound fl(K·p) lose five roundings, (1 − u)^5. The
+// factor K is the smallest float with K·(1 − u)^5 >= 2·(γ(5) + 2u + u²) + σ:
+// (14 + 2^-17)·u (tests/test_exact_predicates.cpp checks both the inequality and that
+// one ulp less breaks it).
+inline constexpr float kEdgeFilterFactor = 0x1.c0001p-21f;
 // The window: mA·mB >= 2^-60 and 2^-90 <= p <= 2^100. Below, an underflowing product
 // (absolute error 2^-150) could exceed 2^-35 of the bound; above, a partial sum could
 // overflow.

@@ -1,0 +1,276 @@
+// SPDX-License-Identifier: Apache-2.0
+// The exact edge predicate of the triangle test (detail/expansion.hpp, detail/edge_side.hpp,
+// triangle.hpp) against exact rationals (Boost.Multiprecision over GMP): the error-free
+// transformations, expansion signs, the exact side, the filter's soundness and its
+// constant, and the test's hit/miss decision, on random and planted near-degenerate
+// inputs from 2^-149 to 2^127.
+#include <gtest/gtest.h>
+
+#include <boost/multiprecision/gmp.hpp>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "kdtrav/detail/edge_side.hpp"
+#include "kdtrav/triangle.hpp"
+
+namespace kdtrav {
+namespace {
+
+using Q = boost::multiprecision::mpq_rational;
+using detail::ExactPair;
+
+Q q(double x) { return Q(x); }
+int sign(const Q& x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+// d · ((a − o) × (b − o)) in rationals.
+Q exact_E(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
+    Q A[3], B[3], D[3];
+    for (int i = 0; i < 3; ++i) {
+        A[i] = q(a[i]) - q(o[i]);
+        B[i] = q(b[i]) - q(o[i]);
+        D[i] = q(d[i]);
+    }
+    return D[0] * (A[1] * B[2] - A[2] * B[1]) + D[1] * (A[2] * B[0] - A[0] * B[2]) + D[2] * (A[0] * B[1] - A[1] * B[0]);
+}
+
+// Whether the line o + t·d crosses the closed triangle transversally: the contract of
+// intersect()'s decision (triangle.hpp).
+bool exact_crosses(Vec3 o, Vec3 d, const Triangle& t) {
+    const int s0 = sign(exact_E(o, d, t.v1, t.v2)), s1 = sign(exact_E(o, d, t.v2, t.v0)),
+              s2 = sign(exact_E(o, d, t.v0, t.v1));
+    const bool pos = s0 > 0 || s1 > 0 || s2 > 0, neg = s0 < 0 || s1 < 0 || s2 < 0;
+    return pos != neg;
+}
+
+class Random {
+public:
+    explicit Random(std::uint32_t seed) : rng_(seed) {}
+    // A float with a random sign, 24 random bits and an exponent in [emin, emax]
+    // (subnormal when below -126); zero with probability 1/32.
+    float value(int emin, int emax) {
+        if (rng_() % 32 == 0) return rng_() % 2 ? 0.0f : -0.0f;
+        const int e = std::uniform_int_distribution<int>(emin, emax)(rng_);
+        const float m = 1.0f + static_cast<float>(rng_() & 0x7FFFFF) * 0x1p-23f;
+        const float x = std::ldexp(m, e);
+        return rng_() % 2 ? -x : x;
+    }
+    Vec3 vec(int emin, int emax) { return {value(emin, emax), value(emin, emax), value(emin, emax)}; }
+    int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+    float unit() { return std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng_); }
+
+private:
+    std::mt19937 rng_;
+};
+
+TEST(ExactArithmetic, TwoSumAndTwoProductAreExact) {
+    Random r(1);
+    for (int i = 0; i < 20000; ++i) {
+        const double a = std::ldexp(static_cast<double>(r.unit()) + 1.0 / 3.0, r.integer(-400, 400));
+        const double b = std::ldexp(static_cast<double>(r.unit()) - 1.0 / 7.0, r.integer(-400, 400));
+        const ExactPair s = detail::two_sum(a, b), p = detail::two_product(a, b);
+        ASSERT_EQ(q(s.hi) + q(s.lo), q(a) + q(b)) << a << " + " << b;
+        ASSERT_EQ(s.hi, a + b);
+        ASSERT_EQ(q(p.hi) + q(p.lo), q(a) * q(b)) << a << " * " << b;
+        ASSERT_EQ(p.hi, a * b);
+    }
+}
+
+TEST(ExactArithmetic, ExpansionSignAndEstimate) {
+    Random r(2);
+    int zeros = 0;
+    for (int i = 0; i < 5000; ++i) {
+        detail::Expansion<36> e;
+        Q sum = 0;
+        std::vector<double> added;
+        const int n = r.integer(1, 36);
+        for (int k = 0; k < n; ++k) {
+            double x;
+            // Planted cancellation: the negation of an earlier addend, or it plus a tiny part.
+            if (!added.empty() && r.integer(0, 2) == 0) {
+                const double prev = added[static_cast<std::size_t>(r.integer(0, static_cast<int>(added.size()) - 1))];
+                x = r.integer(0, 1) ? -prev : -prev + std::ldexp(1.0, r.integer(-450, -300));
+            } else {
+                x = std::ldexp(static_cast<double>(r.unit()), r.integer(-447, 384));
+            }
+            added.push_back(x);
+            e.add(x);
+            sum += q(x);
+        }
+        ASSERT_EQ(e.sign(), sign(sum)) << "case " << i;
+        zeros += sign(sum) == 0;
+        if (sum != 0) {
+            const Q rel = abs((q(e.estimate()) - sum) / sum);
+            ASSERT_LE(rel, Q(1) / Q(std::ldexp(1.0, 50))) << "case " << i;
+        }
+    }
+    EXPECT_GT(zeros, 50);  // the planted cancellations reach exact zeros
+}
+
+// Inputs for the edge predicate: random at a given scale, or planted near the ray's
+// line-edge coplanarity: b = o + λ(a − o) + μ·d (rounded), so E(a, b) is tiny or zero.
+struct EdgeCase {
+    Vec3 o, d, a, b;
+};
+
+EdgeCase edge_case(Random& r, int emin, int emax, bool planted) {
+    EdgeCase c{r.vec(emin, emax), r.vec(-20, 20), r.vec(emin, emax), {}};
+    if (c.d[0] == 0.0f && c.d[1] == 0.0f && c.d[2] == 0.0f) c.d[0] = 1.0f;
+    if (!planted) {
+        c.b = r.vec(emin, emax);
+        return c;
+    }
+    const float lambda = r.value(-4, 4), mu = r.value(emin, emax);
+    for (int i = 0; i < 3; ++i) c.b[i] = c.o[i] + lambda * (c.a[i] - c.o[i]) + mu * c.d[i];
+    if (r.integer(0, 3) == 0) c.b = c.o + Vec3{c.d[0] * 2.0f, c.d[1] * 2.0f, c.d[2] * 2.0f};  // b on the line
+    if (r.integer(0, 7) == 0) c.b = c.a;                                                      // a zero-length edge
+    return c;
+}
+
+bool finite(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+// The scales: (exponent range of coordinates) from subnormal to 2^127.
+constexpr int kScales[][2] = {{-3, 3}, {-30, 30}, {-149, -120}, {-149, 0}, {60, 100}, {100, 127}, {-149, 127}};
+
+TEST(EdgeSide, ExactSideMatchesRationals) {
+    Random r(3);
+    int zeros = 0, total = 0;
+    for (const auto& scale : kScales)
+        for (int i = 0; i < 4000; ++i) {
+            const EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
+            if (!finite(c.b)) continue;
+            const Q e = exact_E(c.o, c.d, c.a, c.b);
+            const detail::ExactSide s = detail::exact_side(c.o, c.d, c.a, c.b);
+            ASSERT_EQ(s.sign, sign(e)) << "scale 2^" << scale[0] << "..2^" << scale[1] << " case " << i;
+            // Antisymmetric, as a predicate must be for watertightness.
+            ASSERT_EQ(detail::exact_side(c.o, c.d, c.b, c.a).sign, -s.sign);
+            if (e != 0) {
+                ASSERT_LE(abs((q(s.estimate) - e) / e), Q(1) / Q(std::ldexp(1.0, 48)));
+            }
+            zeros += e == 0;
+            ++total;
+        }
+    std::printf("exact_side: %d cases, %d exact zeros\n", total, zeros);
+    EXPECT_GT(zeros, total / 20);
+}
+
+// Soundness: whenever the filter is certain, its sign is the exact sign. The test also
+// prints how close the float error came to the bound (the worst ratio seen).
+struct FilterRun {
+    int certain = 0, wrong = 0, total = 0;
+    int unit_random = 0, unit_random_certain = 0;  // random inputs of magnitude about 1
+    double worst_ratio = 0.0;
+};
+
+FilterRun run_filter(float factor, std::uint32_t seed) {
+    Random r(seed);
+    FilterRun run;
+    for (const auto& scale : kScales)
+        for (int i = 0; i < 20000; ++i) {
+            const EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
+            if (!finite(c.b)) continue;
+            const float d_l1 = std::abs(c.d[0]) + std::abs(c.d[1]) + std::abs(c.d[2]);
+            const detail::RelativeVertex a = detail::relative_vertex(c.a, c.o), b = detail::relative_vertex(c.b, c.o);
+            const detail::FilteredSide f = detail::filtered_side(c.d, d_l1, a, b, factor);
+            ++run.total;
+            const bool unit_random = scale[0] == -3 && i % 2 == 0;
+            run.unit_random += unit_random;
+            run.unit_random_certain += unit_random && f.certain;
+            if (!f.certain) continue;
+            ++run.certain;
+            const Q e = exact_E(c.o, c.d, c.a, c.b);
+            if (sign(e) != (f.value > 0.0f ? 1 : -1)) ++run.wrong;
+            const double bound = static_cast<double>(factor * (a.max_abs * b.max_abs * d_l1));
+            run.worst_ratio = std::max(run.worst_ratio, (abs(q(f.value) - e) / q(bound)).convert_to<double>());
+        }
+    return run;
+}
+
+TEST(EdgeSide, FilterIsSound) {
+    const FilterRun run = run_filter(detail::kEdgeFilterFactor, 4);
+    std::printf("filter: %d of %d cases certain, worst |error| / bound = %.3g\n", run.certain, run.total,
+                run.worst_ratio);
+    EXPECT_EQ(run.wrong, 0);
+    EXPECT_LE(run.worst_ratio, 1.0);
+    // The filter decides almost all random inputs of ordinary magnitude.
+    EXPECT_GT(run.unit_random_certain, run.unit_random * 99 / 100) << run.unit_random_certain << " of " << run.unit_random;
+}
+
+// Teeth: a filter whose bound is too small is caught by the same inputs. The bound is
+// not tight (worst ratio above), so it takes a factor well below K to see a wrong sign;
+// one ulp less is caught by the proof check below instead.
+TEST(EdgeSide, TooSmallBoundIsCaught) {
+    // K/8 gives no wrong sign on these inputs (worst error 0.274 of the bound); K/16 does.
+    const FilterRun run = run_filter(detail::kEdgeFilterFactor * 0x1p-4f, 4);
+    std::printf("filter with K/16: %d wrong signs of %d certain\n", run.wrong, run.certain);
+    EXPECT_GT(run.wrong, 0);
+}
+
+// The factor's derivation (docs/robustness.md section 7), in exact rationals: K is the
+// smallest float with K·(1 − u)^5 >= 2·(γ(5) + 2u + u²) + σ.
+TEST(EdgeSide, FilterFactorIsTheProvenMinimum) {
+    const Q u = Q(1) / Q(std::ldexp(1.0, 24));
+    const auto gamma = [&](int n) { return n * u / (1 - n * u); };
+    const Q sigma = Q(std::ldexp(1.0, -89)) * (1 + gamma(4)) * (1 + u) +
+                    3 * Q(std::ldexp(1.0, -60)) * (1 + gamma(4)) * (1 + u) * (1 + u) * (1 + u) * (1 + u);
+    const Q one_minus_u5 = (1 - u) * (1 - u) * (1 - u) * (1 - u) * (1 - u);
+    const Q required = (2 * (gamma(5) + 2 * u + u * u) + sigma) / one_minus_u5;
+    const float k = detail::kEdgeFilterFactor;
+    EXPECT_GE(q(k), required);
+    EXPECT_LT(q(std::nextafter(k, 0.0f)), required) << "K is not the smallest float that the proof allows";
+}
+
+// The triangle test's decision is the exact predicate: for the whole line (tmin = -inf,
+// tmax = FLT_MAX), a hit iff the line crosses the closed triangle, except where t itself
+// is not a finite float. Rays through vertices and edges are planted.
+TEST(TriangleTest, DecisionIsExact) {
+    Random r(5);
+    int hits = 0, exact_paths = 0, total = 0;
+    constexpr float kNoMin = -std::numeric_limits<float>::infinity(), kMax = std::numeric_limits<float>::max();
+    for (const auto& scale : kScales) {
+        if (scale[1] > 100) continue;  // the builder's vertex range
+        for (int i = 0; i < 3000; ++i) {
+            Triangle t{r.vec(scale[0], scale[1]), r.vec(scale[0], scale[1]), r.vec(scale[0], scale[1])};
+            Vec3 o = r.vec(scale[0], scale[1]);
+            Vec3 target = t.v0;
+            // Aim at a vertex, a point of an edge, or a point inside (rounded).
+            const float s = r.unit() * 0.5f + 0.5f, w = r.unit() * 0.5f + 0.5f;
+            const int kind = i % 4;
+            for (int k = 0; k < 3; ++k) {
+                if (kind == 1) target.e[k] = t.v0[k] + s * (t.v1[k] - t.v0[k]);
+                if (kind == 2) target.e[k] = t.v1[k] + s * (t.v2[k] - t.v1[k]);
+                if (kind == 3) target.e[k] = t.v0[k] * (1 - s) * (1 - w) + t.v1[k] * s * (1 - w) + t.v2[k] * w;
+            }
+            Vec3 d = target - o;
+            if (i % 7 == 0) d.e[i % 3] = 0.0f;  // zero components
+            if (!finite(d) || (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f)) continue;
+            const Ray ray{o, d, 0.0f, kMax};
+            const TriangleHit h = intersect(TrianglePrecomputed(ray), t, kNoMin, kMax);
+            const bool crosses = exact_crosses(o, d, t);
+            ++total;
+            hits += crosses;
+            exact_paths += h.exact_path;
+            if (h.hit) {
+                ASSERT_TRUE(crosses) << "false hit, scale 2^" << scale[0] << " case " << i;
+            }
+            // A crossing is a hit unless its t is not a finite float (t = ±inf or NaN
+            // from overflow is rejected by design).
+            if (crosses && !h.hit) {
+                const Q w0 = exact_E(o, d, t.v1, t.v2), w1 = exact_E(o, d, t.v2, t.v0), w2 = exact_E(o, d, t.v0, t.v1);
+                int k = 0;
+                for (int a = 1; a < 3; ++a)
+                    if (std::abs(d[a]) > std::abs(d[k])) k = a;
+                const Q exact_t =
+                    (w0 * (q(t.v0[k]) - q(o[k])) + w1 * (q(t.v1[k]) - q(o[k])) + w2 * (q(t.v2[k]) - q(o[k]))) /
+                    ((w0 + w1 + w2) * q(d[k]));
+                if (abs(exact_t) < Q(std::ldexp(1.0, 126)))
+                    ADD_FAILURE() << "false miss, scale 2^" << scale[0] << " case " << i;
+            }
+        }
+    }
+    std::printf("intersect: %d cases, %d crossings, %d took the exact path\n", total, hits, exact_paths);
+    EXPECT_GT(hits, total / 4);
+}
+
+}  // namespace
+}  // namespace kdtrav
