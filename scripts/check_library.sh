@@ -4,8 +4,10 @@
 #
 #   a. host builds of lib/ with g++ and clang++-14, -Wall -Wextra -Werror -fno-exceptions
 #      -fno-rtti (plus the library's own -Wpedantic -Wconversion), every public header
-#      compiled alone in a TU of its own, and the golden digests of the firmware test
-#      computed by each compiler, which must agree;
+#      compiled alone in a TU of its own, every variant's traversal with the shipped
+#      triangle test compiled with -Wdouble-promotion -Werror (scripts/checks/
+#      double_promotion.cpp: no implicit double on a Cortex-M4F's hot path), and the golden
+#      digests of the firmware test computed by each compiler, which must agree;
 #   b. the Cortex-M4F cross build of the library and the on-target test image, run under
 #      qemu-system-arm (mps2-an386): build, brute-force agreement and bit-identical
 #      digests against the host, the rangefinder example (an exported image in flash,
@@ -61,6 +63,13 @@ for cxx in g++ clang++-14; do
     cat "$dir.configure.log" 2>/dev/null | tail -20
     record "host $cxx: lib + header TUs" 1 "build failed"
     continue
+  fi
+  # Traversal headers without implicit float -> double promotion (compile only).
+  if "$cxx" -std=c++20 $host_flags -Wdouble-promotion -ffp-contract=off -fno-math-errno -I"$root/lib/include" \
+       -c "$root/scripts/checks/double_promotion.cpp" -o "$dir/double_promotion.o"; then
+    record "host $cxx: traversal headers, -Wdouble-promotion" 0 "every variant, soup and indexed"
+  else
+    record "host $cxx: traversal headers, -Wdouble-promotion" 1 "implicit float -> double"
   fi
   if digest=$("$dir/host_digest"); then
     printf '%s\n' "$digest"

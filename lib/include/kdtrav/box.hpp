@@ -30,7 +30,8 @@ struct Box {
     // Surface area in double: the SAH only compares ratios, and a float product of
     // extents near 1e30 would overflow.
     constexpr double surface_area() const {
-        const double dx = extent(0), dy = extent(1), dz = extent(2);
+        const double dx = static_cast<double>(extent(0)), dy = static_cast<double>(extent(1)),
+                     dz = static_cast<double>(extent(2));
         return 2.0 * (dx * dy + dy * dz + dz * dx);
     }
     constexpr bool contains(Vec3 p) const {
