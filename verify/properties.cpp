@@ -38,6 +38,7 @@ const char* property_name(Property p) {
         case Property::BR: return "BR";
         case Property::BT: return "BT";
         case Property::PR: return "PR";
+        case Property::EX: return "EX";
     }
     return "?";
 }
@@ -131,12 +132,23 @@ void TreeContext::check_references(Tally& tally) const {
 // ---------------------------------------------------------------------------------
 // Per-ray memo.
 
+std::string decision_problem(const Triangle& tri, const Ray& ray, bool hit) {
+    const std::optional<Rational> crossing = oracle::line_crossing(ray.org, ray.dir, tri);
+    if (hit == crossing.has_value()) return "";
+    if (crossing && abs(*crossing) > Rational(0x1p126)) return "";
+    const auto side = [&](Vec3 a, Vec3 b) { return std::to_string(oracle::edge_side(ray.org, ray.dir, a, b)); };
+    return std::string(hit ? "false hit" : "false miss") + " of triangle " + describe(tri) + " by " + describe(ray) +
+           ": exact edge sides (v1v2, v2v0, v0v1) = (" + side(tri.v1, tri.v2) + ", " + side(tri.v2, tri.v0) + ", " +
+           side(tri.v0, tri.v1) + ")" + (crossing ? ", exact t = " + oracle::to_string(*crossing) : "");
+}
+
 struct RayContext::Memo {
     const TreeContext* tree = nullptr;
     Ray ray;
     std::unordered_map<std::uint32_t, ParamInterval> leaf_interval;  // cell ∩ [tmin, +inf)
     std::map<std::uint32_t, std::vector<std::uint32_t>> touched;     // by t_stop bits
     std::map<std::pair<std::uint32_t, std::uint32_t>, bool> touches_prim;
+    std::unordered_map<std::uint32_t, std::string> decisions;  // EX, by primitive
 
     oracle::Segment segment(float t_stop) const { return {ray.org, ray.dir, ray.tmin, t_stop}; }
 
@@ -182,6 +194,17 @@ struct RayContext::Memo {
             candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
         }
         return touched.emplace(key, oracle::touching(s, tree->triangles(), candidates)).first->second;
+    }
+
+    // EX per triangle, once per ray: "" or the problem.
+    const std::string& decision(std::uint32_t prim) {
+        auto it = decisions.find(prim);
+        if (it == decisions.end())
+            it = decisions
+                     .emplace(prim,
+                              decision_problem(tree->triangles()[prim], ray, line_hit(tree->triangles()[prim], ray)))
+                     .first;
+        return it->second;
     }
 
     bool touches(std::uint32_t prim, float t_stop) {
@@ -408,6 +431,20 @@ struct Judge {
                       where("any") + ": any-hit " + describe(a) + " but closest-hit " + describe(c));
     }
 
+    // EX: the decision for every triangle handed to the test is the exact predicate.
+    void exact_decision() {
+        if (!mask.has(Property::EX)) return;
+        tally.check(Property::EX);
+        for (const QueryRecord* q : {&run.closest, &run.any})
+            for (const std::uint32_t prim : q->tested) {
+                if (prim >= tree.triangles().size()) continue;
+                const std::string& problem = memo.decision(prim);
+                if (problem.empty()) continue;
+                tally.violate(Property::EX, run.name, where("closest") + ": " + problem);
+                return;
+            }
+    }
+
     void watertight() {
         if (!mask.has(Property::W) || !context.from_inside()) return;
         for (const QueryRecord* q : {&run.closest, &run.any}) {
@@ -435,6 +472,7 @@ struct Judge {
             primitives(run.any, ray().tmax, "any");
         }
         any_hit();
+        exact_decision();
         watertight();
     }
 };

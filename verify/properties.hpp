@@ -25,12 +25,16 @@
 //       (unless the exact segment does not touch the hit triangle);
 //   BR  malformed rays (NaN, inf, zero direction, bad interval) answer a miss at tmax;
 //   BT  the builder rejects non-finite or too-large vertices with the first bad index;
-//   PR  every variant prepares every tree the builder makes.
+//   PR  every variant prepares every tree the builder makes;
+//   EX  the triangle test's hit/miss decision for every triangle handed to it is the exact
+//       predicate for the ray's line (oracle::line_crossing): it crosses the closed
+//       triangle transversally; only t and the barycentrics are rounded.
 #pragma once
 #include <array>
 #include <bit>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <span>
@@ -44,8 +48,8 @@
 
 namespace kdtrav::verify {
 
-enum class Property : std::uint8_t { SC, RC, PC, D, W, T, AH, BR, BT, PR };
-inline constexpr int kPropertyCount = 10;
+enum class Property : std::uint8_t { SC, RC, PC, D, W, T, AH, BR, BT, PR, EX };
+inline constexpr int kPropertyCount = 11;
 const char* property_name(Property p);
 
 // A set of properties to check; all by default.
@@ -226,6 +230,20 @@ void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun&
 
 // PR: a variant refused a tree the builder made.
 void report_prepare_failure(const std::string& variant, Status status, Tally& tally);
+
+// EX for one triangle and ray: the library's decision for the ray's whole line,
+// intersect() over [-inf, FLT_MAX] (with the filter a teeth test may plant).
+template <class Filter = ProvenEdgeFilter>
+bool line_hit(const Triangle& tri, const Ray& ray) {
+    return intersect<Filter>(TrianglePrecomputed(ray), tri, -std::numeric_limits<float>::infinity(),
+                             std::numeric_limits<float>::max())
+        .hit;
+}
+
+// "" when `hit` (the test's decision for the line) is the exact predicate for the ray's
+// line and the triangle, else what differs. A crossing whose exact t is beyond 2^126 may
+// be a miss: its float t may overflow, which the test rejects by design.
+std::string decision_problem(const Triangle& tri, const Ray& ray, bool hit);
 
 // BT: builds `triangles` (some may be invalid) and checks the builder's verdict.
 void check_bad_triangles(std::span<const Triangle> triangles, Tally& tally);

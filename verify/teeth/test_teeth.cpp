@@ -7,8 +7,10 @@
 #include <rapidcheck.h>
 
 #include <cstdio>
+#include <random>
 
 #include "generators.hpp"
+#include "properties.hpp"
 #include "rc_support.hpp"
 #include "testkit/broken_variants.hpp"
 
@@ -40,6 +42,38 @@ TYPED_TEST(Teeth, CaughtByTheRayProperties) {
         10.0);
     ASSERT_TRUE(failed(result)) << V::name << " was not caught";
     std::printf("%s caught; shrunk counterexample:\n%s\n", V::name, result_message(result).c_str());
+}
+
+// EX's teeth: a triangle test whose filter bound is 16 times too small decides some rays
+// aimed at points of edges (rounded, so within an ulp or so of the edge) wrongly, and EX
+// reports it; the proven bound passes the same rays. One ulp less than the proven factor
+// is caught by the proof check instead (EdgeSide.FilterFactorIsTheProvenMinimum in
+// tests/test_exact_predicates.cpp): the bound is not tight, the worst error seen is 0.27
+// of it, so no input can show a one-ulp change, and K/8 shows none on these rays either.
+struct SixteenthEdgeFilter {
+    static constexpr float factor = detail::kEdgeFilterFactor / 16;
+};
+
+TEST(TeethExact, TooSmallFilterBoundIsCaughtByEX) {
+    std::mt19937 g(7);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    const auto point = [&] { return Vec3{unit(g), unit(g), unit(g)}; };
+    int broken = 0, proven = 0, cases = 0;
+    std::string first;
+    for (int i = 0; i < 200000 && broken < 3; ++i) {
+        const Triangle tri{point(), point(), point()};
+        const float s = 0.5f + 0.5f * unit(g);
+        const Vec3 target = tri.v0 + (tri.v1 - tri.v0) * s;
+        const Vec3 o = point() * 4.0f;
+        const Ray ray{o, target - o, 0.0f, gen::kInf};
+        ++cases;
+        const std::string problem = decision_problem(tri, ray, line_hit<SixteenthEdgeFilter>(tri, ray));
+        if (!problem.empty() && broken++ == 0) first = problem;
+        proven += !decision_problem(tri, ray, line_hit(tri, ray)).empty();
+    }
+    EXPECT_GT(broken, 0) << "a 16x too small filter bound was not caught in " << cases << " edge rays";
+    EXPECT_EQ(proven, 0);
+    std::printf("K/16 filter caught after %d edge rays; first:\n%s\n", cases, first.c_str());
 }
 
 }  // namespace

@@ -89,19 +89,28 @@ KDTRAV_COLD constexpr TriangleHit intersect_exact(const TrianglePrecomputed& p, 
 
 }  // namespace detail
 
+// The filter's bound factor (detail/edge_side.hpp), as a type so that the verifier's
+// teeth can plant a smaller one; every user gets the proven one.
+struct ProvenEdgeFilter {
+    static constexpr float factor = detail::kEdgeFilterFactor;
+};
+
 // The test. Deterministic: the same bits on every target (no FMA contraction, built with
 // -ffp-contract=off). The float path computes the edge values, t, u and v in float; the
 // exact path, taken only when a filter cannot decide an edge's sign (see edge_side.hpp),
 // decides them exactly and computes t, u, v in double.
+template <class Filter = ProvenEdgeFilter>
 KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, const Triangle& tri, float tmin,
                                               float tmax) {
-    using detail::filtered_side;
+    const auto filtered_side = [&p](const detail::RelativeVertex& a, const detail::RelativeVertex& b) {
+        return detail::filtered_side(p.dir, p.dir_l1, a, b, Filter::factor);
+    };
     const detail::RelativeVertex a = detail::relative_vertex(tri.v0, p.org), b = detail::relative_vertex(tri.v1, p.org),
                                  c = detail::relative_vertex(tri.v2, p.org);
-    const detail::FilteredSide s2 = filtered_side(p.dir, p.dir_l1, a, b);
-    const detail::FilteredSide s0 = filtered_side(p.dir, p.dir_l1, b, c);
+    const detail::FilteredSide s2 = filtered_side(a, b);
+    const detail::FilteredSide s0 = filtered_side(b, c);
     if (detail::opposite(s0, s2)) return {};  // most misses end here, after two edges
-    const detail::FilteredSide s1 = filtered_side(p.dir, p.dir_l1, c, a);
+    const detail::FilteredSide s1 = filtered_side(c, a);
     if (detail::opposite(s1, s0) || detail::opposite(s1, s2)) return {};
     if (!(s0.certain && s1.certain && s2.certain)) return detail::intersect_exact(p, tri, tmin, tmax);
     const float w[3] = {s0.value, s1.value, s2.value};
