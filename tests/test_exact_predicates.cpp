@@ -154,6 +154,35 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
     EXPECT_GT(zeros, total / 20);
 }
 
+// The zero certificate is sound: whenever it holds, the exact E is zero; and it holds
+// on the planted axis-aligned cases it is for (a line in a coordinate plane, a ray along
+// an axis onto a vertex).
+TEST(EdgeSide, ZeroCertificateIsSound) {
+    Random r(6);
+    int certified = 0;
+    for (const auto& scale : kScales)
+        for (int i = 0; i < 20000; ++i) {
+            EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
+            // Plant exact zeros: copy origin coordinates into the vertices, zero direction
+            // components.
+            for (int k = 0; k < 3; ++k) {
+                if (r.integer(0, 2) == 0) c.a.e[k] = c.o[k];
+                if (r.integer(0, 2) == 0) c.b.e[k] = c.o[k];
+                if (r.integer(0, 2) == 0) c.d.e[k] = 0.0f;
+            }
+            if (!finite(c.b) || (c.d[0] == 0.0f && c.d[1] == 0.0f && c.d[2] == 0.0f)) continue;
+            if (!detail::certainly_zero(c.d, c.a - c.o, c.b - c.o)) continue;
+            ++certified;
+            ASSERT_EQ(exact_E(c.o, c.d, c.a, c.b), 0) << "scale 2^" << scale[0] << " case " << i;
+        }
+    EXPECT_GT(certified, 1000);
+    // A ray in the plane y = 0 against an edge in it; a ray along -y onto a vertex.
+    EXPECT_TRUE(
+        detail::certainly_zero({1.0f, 0.0f, 0.25f}, Vec3{1, 0, 2} - Vec3{-5, 0, 1}, Vec3{3, 0, -1} - Vec3{-5, 0, 1}));
+    EXPECT_TRUE(detail::certainly_zero({0.0f, -1.0f, -0.0f}, Vec3{2, 0, 3} - Vec3{2, 2.5f, 3},
+                                       Vec3{3, 0, 3} - Vec3{2, 2.5f, 3}));
+}
+
 // Soundness: whenever the filter is certain, its sign is the exact sign. The test also
 // prints how close the float error came to the bound (the worst ratio seen).
 struct FilterRun {
@@ -193,7 +222,8 @@ TEST(EdgeSide, FilterIsSound) {
     EXPECT_EQ(run.wrong, 0);
     EXPECT_LE(run.worst_ratio, 1.0);
     // The filter decides almost all random inputs of ordinary magnitude.
-    EXPECT_GT(run.unit_random_certain, run.unit_random * 99 / 100) << run.unit_random_certain << " of " << run.unit_random;
+    EXPECT_GT(run.unit_random_certain, run.unit_random * 99 / 100)
+        << run.unit_random_certain << " of " << run.unit_random;
 }
 
 // Teeth: a filter whose bound is too small is caught by the same inputs. The bound is

@@ -43,7 +43,7 @@ struct TrianglePrecomputed {
 struct TriangleHit {
     bool hit = false;
     float t = 0.0f, u = 0.0f, v = 0.0f;
-    bool exact_path = false;  // some edge sign needed the exact fallback (for instrumentation)
+    bool exact_path = false;  // the exact fallback ran, hit or miss (for instrumentation)
 };
 
 namespace detail {
@@ -59,7 +59,7 @@ KDTRAV_INLINE constexpr TriangleHit barycentric_hit(const Real (&w)[3], const Re
     const Real b0 = w[0] * inv_det, b1 = w[1] * inv_det, b2 = w[2] * inv_det;
     const float t = static_cast<float>((b0 * rel_k[0] + b1 * rel_k[1] + b2 * rel_k[2]) / d_k);
     // Rejects a NaN t, and t = +inf: a hit too far for a float is no point of the ray.
-    if (!(t >= tmin && t <= tmax) || t == std::numeric_limits<float>::infinity()) return {};
+    if (!(t >= tmin && t <= tmax) || t == std::numeric_limits<float>::infinity()) return {false, 0, 0, 0, exact_path};
     return {true, t, static_cast<float>(b1), static_cast<float>(b2), exact_path};
 }
 
@@ -79,12 +79,36 @@ KDTRAV_COLD constexpr TriangleHit intersect_exact(const TrianglePrecomputed& p, 
         negative += s.sign < 0;
         w[i] = s.estimate;
     }
-    if ((positive > 0 && negative > 0) || positive + negative == 0) return {};
+    if ((positive > 0 && negative > 0) || positive + negative == 0) return {false, 0, 0, 0, true};
     const int k = p.k;
     const double rel_k[3] = {static_cast<double>(tri.v0[k]) - static_cast<double>(p.org[k]),
                              static_cast<double>(tri.v1[k]) - static_cast<double>(p.org[k]),
                              static_cast<double>(tri.v2[k]) - static_cast<double>(p.org[k])};
     return barycentric_hit<double>(w, rel_k, static_cast<double>(p.dir[k]), tmin, tmax, true);
+}
+
+// Some edge sign is uncertain after the filter. Edges that are certainly zero
+// (certainly_zero) join the certain ones, and when that decides all three the hit is
+// computed in float as on the filtered path; otherwise intersect_exact. Out of line.
+KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed& p, const Triangle& tri,
+                                                      const RelativeVertex (&r)[3], FilteredSide (&s)[3], float tmin,
+                                                      float tmax) {
+    int positive = 0, negative = 0;
+    for (int i = 0; i < 3; ++i) {
+        if (!s[i].certain && certainly_zero(p.dir, r[i == 2 ? 0 : i + 1].p, r[i == 0 ? 2 : i - 1].p))
+            s[i] = {0.0f, true};
+        if (!s[i].certain) return intersect_exact(p, tri, tmin, tmax);
+        positive += s[i].value > 0.0f;
+        negative += s[i].value < 0.0f;
+    }
+    if ((positive > 0 && negative > 0) || positive + negative == 0) return {};
+    // A certificate needs no range, the float hit does: a difference beyond FLT_MAX (an
+    // origin beyond kMaxCoordinate) would make 0 * inf = NaN of a zero weight.
+    if (!is_finite(r[0].max_abs) || !is_finite(r[1].max_abs) || !is_finite(r[2].max_abs))
+        return intersect_exact(p, tri, tmin, tmax);
+    const float w[3] = {s[0].value, s[1].value, s[2].value};
+    const float rel_k[3] = {r[0].p[p.k], r[1].p[p.k], r[2].p[p.k]};
+    return barycentric_hit<float>(w, rel_k, p.dir[p.k], tmin, tmax, false);
 }
 
 }  // namespace detail
@@ -96,9 +120,9 @@ struct ProvenEdgeFilter {
 };
 
 // The test. Deterministic: the same bits on every target (no FMA contraction, built with
-// -ffp-contract=off). The float path computes the edge values, t, u and v in float; the
-// exact path, taken only when a filter cannot decide an edge's sign (see edge_side.hpp),
-// decides them exactly and computes t, u, v in double.
+// -ffp-contract=off). The float path computes the edge values, t, u and v in float; an
+// edge the filter cannot decide is decided by the zero certificate (still float) or by
+// the exact path (edge_side.hpp), which then computes t, u, v in double.
 template <class Filter = ProvenEdgeFilter>
 KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, const Triangle& tri, float tmin,
                                               float tmax) {
@@ -112,7 +136,11 @@ KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, cons
     if (detail::opposite(s0, s2)) return {};  // most misses end here, after two edges
     const detail::FilteredSide s1 = filtered_side(c, a);
     if (detail::opposite(s1, s0) || detail::opposite(s1, s2)) return {};
-    if (!(s0.certain && s1.certain && s2.certain)) return detail::intersect_exact(p, tri, tmin, tmax);
+    if (!(s0.certain && s1.certain && s2.certain)) {
+        const detail::RelativeVertex r[3] = {a, b, c};
+        detail::FilteredSide s[3] = {s0, s1, s2};
+        return detail::intersect_uncertain(p, tri, r, s, tmin, tmax);
+    }
     const float w[3] = {s0.value, s1.value, s2.value};
     const float rel_k[3] = {a.p[p.k], b.p[p.k], c.p[p.k]};
     return detail::barycentric_hit<float>(w, rel_k, p.dir[p.k], tmin, tmax, false);

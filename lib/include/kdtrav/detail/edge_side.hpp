@@ -79,6 +79,19 @@ KDTRAV_INLINE constexpr FilteredSide filtered_side(const Vec3& d, float d_l1, co
     return {value, in_window && abs(value) > factor * scale};
 }
 
+// A certificate of E(a, b) = 0 that needs no arithmetic: each of the six terms
+// ±d_x·A_y·B_z of the expansion has a factor that is exactly zero. A = fl(a − o) is zero
+// exactly when a = o (a difference of finite floats rounds to zero only when it is zero),
+// so the exact term is zero too. It covers the degenerate rays of axis-aligned geometry
+// (a ray lying in a floor plane, a ray along an axis onto a vertex) in float; the filter
+// cannot (its bound is positive), and the expansions would cost thousands of instructions
+// in software double on a Cortex-M4F.
+KDTRAV_INLINE constexpr bool certainly_zero(const Vec3& d, const Vec3& A, const Vec3& B) {
+    const auto zero = [](float f, float g, float h) { return f == 0.0f || g == 0.0f || h == 0.0f; };
+    return zero(d[0], A[1], B[2]) && zero(d[0], A[2], B[1]) && zero(d[1], A[2], B[0]) && zero(d[1], A[0], B[2]) &&
+           zero(d[2], A[0], B[1]) && zero(d[2], A[1], B[0]);
+}
+
 // The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
 // for the barycentrics. Expanded as E = Σ_x d_x·(a×b + b×o + o×a)_x: 18 products of two
 // floats, each exact in double (48 bits), times a float by two_product: 36 doubles whose
