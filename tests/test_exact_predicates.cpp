@@ -34,6 +34,17 @@ Q exact_E(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
     return D[0] * (A[1] * B[2] - A[2] * B[1]) + D[1] * (A[2] * B[0] - A[0] * B[2]) + D[2] * (A[0] * B[1] - A[1] * B[0]);
 }
 
+// Σ_x |d_x|·(|A_y·B_z| + |A_z·B_y|) in rationals, A = a − o, B = b − o.
+Q permanent(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
+    Q sum = 0;
+    for (int x = 0; x < 3; ++x) {
+        const int y = (x + 1) % 3, z = (x + 2) % 3;
+        const Q ay = q(a[y]) - q(o[y]), az = q(a[z]) - q(o[z]), by = q(b[y]) - q(o[y]), bz = q(b[z]) - q(o[z]);
+        sum += abs(q(d[x])) * (abs(ay * bz) + abs(az * by));
+    }
+    return sum;
+}
+
 // Whether the line o + t·d crosses the closed triangle transversally: the contract of
 // intersect()'s decision (triangle.hpp).
 bool exact_crosses(Vec3 o, Vec3 d, const Triangle& t) {
@@ -144,14 +155,22 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
             ASSERT_EQ(s.sign, sign(e)) << "scale 2^" << scale[0] << "..2^" << scale[1] << " case " << i;
             // Antisymmetric, as a predicate must be for watertightness.
             ASSERT_EQ(detail::exact_side(c.o, c.d, c.b, c.a).sign, -s.sign);
-            if (e != 0) {
-                ASSERT_LE(abs((q(s.estimate) - e) / e), Q(1) / Q(std::ldexp(1.0, 48)));
-            }
+            // The estimate (for the barycentrics) is within 2^-49 of the permanent
+            // Σ|d_x|(|A_y·B_z| + |A_z·B_y|): the double filter's accuracy; the expansions'
+            // is a few 2^-53 of |E|.
+            ASSERT_LE(abs(q(s.estimate) - e), permanent(c.o, c.d, c.a, c.b) / Q(std::ldexp(1.0, 49)));
             zeros += e == 0;
             ++total;
         }
     std::printf("exact_side: %d cases, %d exact zeros\n", total, zeros);
     EXPECT_GT(zeros, total / 20);
+}
+
+// The double filter (exact differences): its factor covers γ(4)/(1 − u)^5, u = 2^-53.
+TEST(EdgeSide, DoubleFilterFactorCoversItsProof) {
+    const Q u = Q(1) / Q(std::ldexp(1.0, 53));
+    const Q one_minus_u5 = (1 - u) * (1 - u) * (1 - u) * (1 - u) * (1 - u);
+    EXPECT_GE(q(detail::kDoubleFilterFactor) * one_minus_u5, 4 * u / (1 - 4 * u));
 }
 
 // The zero certificate is sound: whenever it holds, the exact E is zero; and it holds

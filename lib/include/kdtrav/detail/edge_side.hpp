@@ -92,33 +92,91 @@ KDTRAV_INLINE constexpr bool certainly_zero(const Vec3& d, const Vec3& A, const 
            zero(d[2], A[0], B[1]) && zero(d[2], A[1], B[0]);
 }
 
+// Whether fl(x − y) is the exact difference: the error term of Knuth's two-sum in float
+// is zero (an overflow gives inf − inf = NaN there, which is not zero).
+constexpr bool difference_is_exact(float x, float y) {
+    const float s = x - y;
+    const float y_virtual = x - s;
+    const float x_virtual = s + y_virtual;
+    return (x - x_virtual) + (y_virtual - y) == 0.0f;
+}
+
 // The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
-// for the barycentrics. Expanded as E = Σ_x d_x·(a×b + b×o + o×a)_x: 18 products of two
-// floats, each exact in double (48 bits), times a float by two_product: 36 doubles whose
-// exact sum is E. Magnitudes stay in [2^-447, 2^384], where every step is exact.
+// for the barycentrics. Each of its terms d_x·f·g is a product of three floats: f·g is
+// exact in double (48 bits), and two_product by the third gives an exact pair, so a sum
+// of such terms is an expansion whose exact value is E. Magnitudes stay in
+// [2^-447, 2^384], where every step is exact.
+//   - When the six differences a − o, b − o are exact in float (the common case), E is
+//     Σ_x d_x·(A_y·B_z − A_z·B_y) directly: 12 doubles.
+//   - Otherwise E = Σ_x d_x·(a×b + b×o + o×a)_x, which needs no difference: 36 doubles.
 struct ExactSide {
     int sign = 0;
     double estimate = 0.0;
 };
 
-KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
-    Expansion<36> e;
-    const auto add_term = [&e](float f, float g, float dx) {
-        const ExactPair p = two_product(static_cast<double>(f) * static_cast<double>(g), static_cast<double>(dx));
-        e.add(p.lo);
-        e.add(p.hi);
-    };
+template <int N>
+constexpr void add_triple_product(Expansion<N>& e, float f, float g, float d) {
+    const ExactPair p = two_product(static_cast<double>(f) * static_cast<double>(g), static_cast<double>(d));
+    e.add(p.lo);
+    e.add(p.hi);
+}
+
+template <int N, class Terms>
+constexpr ExactSide expand(const Vec3& d, Terms terms) {
+    Expansion<N> e;
     for (int x = 0; x < 3; ++x) {
         const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
-        if (d[x] == 0.0f) continue;
-        add_term(a[y], b[z], d[x]);
-        add_term(-a[z], b[y], d[x]);
-        add_term(b[y], o[z], d[x]);
-        add_term(-b[z], o[y], d[x]);
-        add_term(o[y], a[z], d[x]);
-        add_term(-o[z], a[y], d[x]);
+        if (d[x] != 0.0f) terms(e, x, y, z);
     }
     return {e.sign(), e.estimate()};
+}
+
+// A second filter, in double, for exact differences A = a − o, B = b − o: every product
+// A_y·B_z is exact in double, so E_double = Σ_x fl(d_x·fl(A_y·B_z − A_z·B_y)) has at most four
+// roundings per term (u = 2^-53; no underflow or overflow between 2^-447 and 2^384):
+// |E_double − E| <= γ(4)·P with the permanent P = Σ_x |d_x|·(|A_y·B_z| + |A_z·B_y|), and the
+// computed P and bound lose five roundings, so K = 4u·(1 + 2^-40) covers γ(4)/(1 − u)^5.
+// P = 0 means every term is zero: E = 0. Sign 2: undecided. About 30 double operations,
+// against a few hundred for the expansion (software double on a Cortex-M4F).
+inline constexpr double kDoubleFilterFactor = 0x1.0000000001p-51;
+
+constexpr ExactSide double_filter(const Vec3& d, const Vec3& A, const Vec3& B) {
+    double value = 0.0, permanent = 0.0;
+    for (int x = 0; x < 3; ++x) {
+        const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
+        const double p = static_cast<double>(A[y]) * static_cast<double>(B[z]);
+        const double q = static_cast<double>(A[z]) * static_cast<double>(B[y]);
+        const double dx = static_cast<double>(d[x]);
+        value += dx * (p - q);
+        permanent += (dx < 0.0 ? -dx : dx) * ((p < 0.0 ? -p : p) + (q < 0.0 ? -q : q));
+    }
+    if (permanent == 0.0) return {0, 0.0};
+    const double bound = kDoubleFilterFactor * permanent;
+    if (value > bound) return {1, value};
+    if (value < -bound) return {-1, value};
+    return {2, 0.0};
+}
+
+KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
+    bool exact_differences = true;
+    for (int i = 0; i < 3; ++i)
+        exact_differences = exact_differences && difference_is_exact(a[i], o[i]) && difference_is_exact(b[i], o[i]);
+    if (exact_differences) {
+        const Vec3 A = a - o, B = b - o;
+        if (const ExactSide s = double_filter(d, A, B); s.sign != 2) return s;
+        return expand<12>(d, [&](Expansion<12>& e, int x, int y, int z) {
+            add_triple_product(e, A[y], B[z], d[x]);
+            add_triple_product(e, -A[z], B[y], d[x]);
+        });
+    }
+    return expand<36>(d, [&](Expansion<36>& e, int x, int y, int z) {
+        add_triple_product(e, a[y], b[z], d[x]);
+        add_triple_product(e, -a[z], b[y], d[x]);
+        add_triple_product(e, b[y], o[z], d[x]);
+        add_triple_product(e, -b[z], o[y], d[x]);
+        add_triple_product(e, o[y], a[z], d[x]);
+        add_triple_product(e, -o[z], a[y], d[x]);
+    });
 }
 
 }  // namespace kdtrav::detail
