@@ -202,40 +202,45 @@ TEST(EdgeSide, ZeroCertificateIsSound) {
                                        Vec3{3, 0, 3} - Vec3{2, 2.5f, 3}));
 }
 
-// Soundness: whenever the filter is certain, its sign is the exact sign. The test also
-// prints how close the float error came to the bound (the worst ratio seen).
+// Soundness: whenever the filter is certain, its sign is the exact sign of E. The test
+// also prints how close the float error came to the bound (the worst ratio seen).
 struct FilterRun {
     int certain = 0, wrong = 0, total = 0;
     int unit_random = 0, unit_random_certain = 0;  // random inputs of magnitude about 1
     double worst_ratio = 0.0;
 };
 
-FilterRun run_filter(float factor, std::uint32_t seed) {
+template <class Filter>
+FilterRun run_filter(std::uint32_t seed) {
     Random r(seed);
     FilterRun run;
     for (const auto& scale : kScales)
         for (int i = 0; i < 20000; ++i) {
             const EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
             if (!finite(c.b)) continue;
-            const float d_l1 = std::abs(c.d[0]) + std::abs(c.d[1]) + std::abs(c.d[2]);
-            const detail::RelativeVertex a = detail::relative_vertex(c.a, c.o), b = detail::relative_vertex(c.b, c.o);
-            const detail::FilteredSide f = detail::filtered_side(c.d, d_l1, a, b, factor);
+            const TrianglePrecomputed p(Ray{c.o, c.d, 0.0f, 1.0f});
+            const auto shear = [&p](const Vec3& v) { return detail::shear(v, p.org, p.kx, p.ky, p.kz, p.sx, p.sy); };
+            const detail::ShearedVertex a = shear(c.a), b = shear(c.b);
+            const detail::FilteredSide f = detail::filtered_side<Filter>(a, b);
             ++run.total;
             const bool unit_random = scale[0] == -3 && i % 2 == 0;
             run.unit_random += unit_random;
             run.unit_random_certain += unit_random && f.certain;
             if (!f.certain) continue;
             ++run.certain;
-            const Q e = exact_E(c.o, c.d, c.a, c.b);
+            // U = E / |d_kz| exactly (the shear's sign convention).
+            const Q e = exact_E(c.o, c.d, c.a, c.b) / abs(q(c.d[p.kz]));
             if (sign(e) != (f.value > 0.0f ? 1 : -1)) ++run.wrong;
-            const double bound = static_cast<double>(factor * (a.max_abs * b.max_abs * d_l1));
+            const double bound = Filter::first_order * (static_cast<double>(a.size) * b.scale +
+                                                        static_cast<double>(b.size) * a.scale) +
+                                 Filter::second_order * static_cast<double>(a.scale) * b.scale + 0x1p-126;
             run.worst_ratio = std::max(run.worst_ratio, (abs(q(f.value) - e) / q(bound)).convert_to<double>());
         }
     return run;
 }
 
 TEST(EdgeSide, FilterIsSound) {
-    const FilterRun run = run_filter(detail::kEdgeFilterFactor, 4);
+    const FilterRun run = run_filter<ProvenEdgeFilter>(4);
     std::printf("filter: %d of %d cases certain, worst |error| / bound = %.3g\n", run.certain, run.total,
                 run.worst_ratio);
     EXPECT_EQ(run.wrong, 0);
@@ -246,27 +251,38 @@ TEST(EdgeSide, FilterIsSound) {
 }
 
 // Teeth: a filter whose bound is too small is caught by the same inputs. The bound is
-// not tight (worst ratio above), so it takes a factor well below K to see a wrong sign;
-// one ulp less is caught by the proof check below instead.
+// not tight (worst ratio above), so it takes a factor well below the proven one to see a
+// wrong sign; the constants themselves are checked against the proof below.
+template <int Shift>
+struct ScaledEdgeFilter {
+    static constexpr float first_order = ProvenEdgeFilter::first_order / (1 << Shift);
+    static constexpr float second_order = ProvenEdgeFilter::second_order / (1 << Shift);
+};
+
 TEST(EdgeSide, TooSmallBoundIsCaught) {
-    // K/8 gives no wrong sign on these inputs (worst error 0.274 of the bound); K/16 does.
-    const FilterRun run = run_filter(detail::kEdgeFilterFactor * 0x1p-4f, 4);
-    std::printf("filter with K/16: %d wrong signs of %d certain\n", run.wrong, run.certain);
+    const FilterRun run = run_filter<ScaledEdgeFilter<4>>(4);
+    std::printf("filter with a bound / 16: %d wrong signs of %d certain\n", run.wrong, run.certain);
     EXPECT_GT(run.wrong, 0);
 }
 
-// The factor's derivation (docs/robustness.md section 7), in exact rationals: K is the
-// smallest float with K·(1 − u)^5 >= 2·(γ(5) + 2u + u²) + σ.
-TEST(EdgeSide, FilterFactorIsTheProvenMinimum) {
+// The constants' derivation (docs/robustness.md section 7), in exact rationals. With
+// c_f = u/(1 − u) + γ(3), the error of a sheared coordinate over its scale:
+//   K1 >= (c_f + u/(1 − u)^3)·(1 + u)^7   and   K2 >= 2·c_f²·(1 + u)^10.
+TEST(EdgeSide, FilterConstantsCoverTheProof) {
     const Q u = Q(1) / Q(std::ldexp(1.0, 24));
-    const auto gamma = [&](int n) { return n * u / (1 - n * u); };
-    const Q sigma = Q(std::ldexp(1.0, -89)) * (1 + gamma(4)) * (1 + u) +
-                    3 * Q(std::ldexp(1.0, -60)) * (1 + gamma(4)) * (1 + u) * (1 + u) * (1 + u) * (1 + u);
-    const Q one_minus_u5 = (1 - u) * (1 - u) * (1 - u) * (1 - u) * (1 - u);
-    const Q required = (2 * (gamma(5) + 2 * u + u * u) + sigma) / one_minus_u5;
-    const float k = detail::kEdgeFilterFactor;
-    EXPECT_GE(q(k), required);
-    EXPECT_LT(q(std::nextafter(k, 0.0f)), required) << "K is not the smallest float that the proof allows";
+    const auto power = [](Q x, int n) {
+        Q r = 1;
+        for (int i = 0; i < n; ++i) r *= x;
+        return r;
+    };
+    const Q c_f = u / (1 - u) + 3 * u / (1 - 3 * u);
+    const Q k1 = (c_f + u / power(1 - u, 3)) * power(1 + u, 7);
+    const Q k2 = 2 * c_f * c_f * power(1 + u, 10);
+    EXPECT_GE(q(ProvenEdgeFilter::first_order), k1);
+    EXPECT_GE(q(ProvenEdgeFilter::second_order), k2);
+    // And they are not loose by more than the stated 2^-16.
+    EXPECT_LT(q(ProvenEdgeFilter::first_order), k1 * (1 + Q(1) / 32768));
+    EXPECT_LT(q(ProvenEdgeFilter::second_order), k2 * (1 + Q(1) / 32768));
 }
 
 // The triangle test's decision is the exact predicate: for the whole line (tmin = -inf,

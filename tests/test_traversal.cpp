@@ -619,44 +619,23 @@ TEST(SplitDistance, RecoveredEntryIsNoLaterThanTheLowerEnd) {
     }
 }
 
-// detail::certain_sign, the float filter's 2x2 determinant, returns the exact sign of
-// x*y - z*w or 0. Exact reference: in double the products are exact and the difference
-// is zero only when the exact one is. The inputs nearly cancel (w = fl(x*y / z)), where
-// the rounded products are often equal: calling 0 positive (>= for >) or fusing the
-// multiply-add (std::fma(x, y, -(z * w))) fails here.
-TEST(TriangleTest, CertainSignIsTheExactSign) {
-    testkit::Rng rng(21);
-    int certain = 0;
-    const int n = 200000;
-    for (int i = 0; i < n; ++i) {
-        const auto value = [&] {  // sign, 24-bit mantissa, exponent in [-40, 40]
-            const float m = 1.0f + static_cast<float>(rng.below(1u << 23)) * 0x1p-23f;
-            const float e = std::ldexp(m, static_cast<int>(rng.below(81)) - 40);
-            return rng.below(2) ? -e : e;
-        };
-        const float x = value(), y = value(), z = value();
-        const float w = rng.below(4) == 0 ? value() : x * y / z;
-        const double exact = static_cast<double>(x) * y - static_cast<double>(z) * w;
-        const int expected = exact > 0 ? 1 : (exact < 0 ? -1 : 0);
-        const int got = detail::certain_sign(x, y, z, w);
-        certain += got != 0;
-        ASSERT_TRUE(got == 0 || got == expected)
-            << "x=" << hex(x) << " y=" << hex(y) << " z=" << hex(z) << " w=" << hex(w) << ": got " << got;
-    }
-    EXPECT_GT(certain, n / 5) << "the filter should decide the inputs that do not cancel";
-}
+// The float filter of the triangle test (detail/edge_side.hpp) must make exactly the
+// exact path's decisions: a filter that is never certain sends every test through
+// exact_side, and the hits must be the same, on the hazards that put exact edge values at
+// zero or near it (rays through vertices and along edges, grid scenes, degenerate
+// triangles), at scales spanning the filter's range. (tests/test_exact_predicates.cpp
+// checks the filter against rationals near its bound, which bites harder.)
+struct NeverCertainFilter {
+    static constexpr float first_order = std::numeric_limits<float>::infinity();
+    static constexpr float second_order = std::numeric_limits<float>::infinity();
+};
 
-// The float filter of the triangle test (triangle.hpp) must make exactly the double
-// path's decisions: the same bits for every
-// triangle and ray, on the hazards that put exact edge values at zero or near it (rays
-// through vertices and along edges, grid scenes, degenerate triangles), at scales
-// spanning the filter's window. (These rays rarely put an edge value within the float
-// rounding of zero; CertainSignIsTheExactSign below is the test that bites.)
-TEST(TriangleTest, FloatFilterMakesTheDoublePathsDecisions) {
+TEST(TriangleTest, FloatFilterMakesTheExactPathsDecisions) {
+    constexpr float kMaxFloat = std::numeric_limits<float>::max();
     const std::vector<Triangle> scenes[] = {testkit::dyadic_grid_scene(3, 60), testkit::box_scene(4, 6),
                                             testkit::degenerate_scene(5, 40), testkit::random_soup(6, 60),
                                             testkit::flat_scene(7, 40)};
-    std::uint64_t compared = 0, hits = 0;
+    std::uint64_t compared = 0, hits = 0, uncertain = 0;
     for (const std::vector<Triangle>& base : scenes) {
         for (const float scale : {0x1p-60f, 1.0f, 0x1p+40f}) {
             std::vector<Triangle> tris = base;
@@ -670,18 +649,22 @@ TEST(TriangleTest, FloatFilterMakesTheDoublePathsDecisions) {
             for (const Ray& ray : rays) {
                 const TrianglePrecomputed pre(ray);
                 for (const Triangle& tri : tris) {
-                    const TriangleHit f = intersect<true>(pre, tri, ray.tmin, ray.tmax);
-                    const TriangleHit d = intersect<false>(pre, tri, ray.tmin, ray.tmax);
+                    // The decision for the whole line: t differs in its last bits between
+                    // the two paths' formulas, so a segment's ends could tell them apart.
+                    const TriangleHit f = intersect(pre, tri, -kInf, kMaxFloat);
+                    const TriangleHit e = intersect<NeverCertainFilter>(pre, tri, -kInf, kMaxFloat);
                     ++compared;
-                    hits += d.hit;
-                    ASSERT_TRUE(f.hit == d.hit && bits(f.t) == bits(d.t) && bits(f.u) == bits(d.u) &&
-                                bits(f.v) == bits(d.v))
-                        << describe(ray) << " scale " << hex(scale) << ": filtered " << f.hit << " t=" << hex(f.t)
-                        << ", double " << d.hit << " t=" << hex(d.t);
+                    hits += e.hit;
+                    uncertain += f.exact_path;
+                    ASSERT_TRUE(e.exact_path);
+                    ASSERT_EQ(f.hit, e.hit) << describe(ray) << " scale " << hex(scale) << ": filtered " << f.hit
+                                            << " t=" << hex(f.t) << ", exact " << e.hit << " t=" << hex(e.t);
                 }
             }
         }
     }
+    std::printf("%llu tests, %llu hits, %llu left the float path\n", static_cast<unsigned long long>(compared),
+                static_cast<unsigned long long>(hits), static_cast<unsigned long long>(uncertain));
     EXPECT_GT(hits, compared / 100) << "the rays should hit often enough to test the hit path too";
 }
 

@@ -46,12 +46,13 @@ TYPED_TEST(Teeth, CaughtByTheRayProperties) {
 
 // EX's teeth: a triangle test whose filter bound is 16 times too small decides some rays
 // aimed at points of edges (rounded, so within an ulp or so of the edge) wrongly, and EX
-// reports it; the proven bound passes the same rays. One ulp less than the proven factor
-// is caught by the proof check instead (EdgeSide.FilterFactorIsTheProvenMinimum in
-// tests/test_exact_predicates.cpp): the bound is not tight, the worst error seen is 0.27
-// of it, so no input can show a one-ulp change, and K/8 shows none on these rays either.
+// reports it; the proven bound passes the same rays. The constants themselves are checked
+// against their proof by EdgeSide.FilterConstantsCoverTheProof
+// (tests/test_exact_predicates.cpp): the bound is not tight, so no input shows a one-ulp
+// change.
 struct SixteenthEdgeFilter {
-    static constexpr float factor = detail::kEdgeFilterFactor / 16;
+    static constexpr float first_order = ProvenEdgeFilter::first_order / 16;
+    static constexpr float second_order = ProvenEdgeFilter::second_order / 16;
 };
 
 TEST(TeethExact, TooSmallFilterBoundIsCaughtByEX) {

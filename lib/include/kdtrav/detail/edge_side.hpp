@@ -5,14 +5,15 @@
 // exactly. E(b, a) = −E(a, b) exactly, so two triangles sharing an edge always get
 // opposite signs for it: the test built on it is watertight by construction.
 //
-// Filtered (docs/robustness.md section 7): E is evaluated in float, with a static error
-// bound that holds whenever the magnitudes are in a window where no intermediate
-// overflows and underflow cannot matter; the filter decides when |E_float| exceeds the
-// bound. Otherwise exact_side() computes E exactly with expansions of doubles. The
-// exact path is rare (rays within a few ulps of an edge, or magnitudes outside the
-// window), and it is kept out of line, so that its code and stack stay out of the hot
-// loop.
+// Filtered (docs/robustness.md section 7): E is evaluated in float in a ray-aligned sheared
+// frame, with an error bound computed alongside from the magnitudes involved; the filter
+// decides when the float value exceeds it. Otherwise exact_side() computes E exactly
+// with expansions of doubles (after a double filter). The exact path is rare (rays within
+// a small multiple of the rounding of an edge, or magnitudes beyond 2^60), and it is kept
+// out of line, so that its code and stack stay out of the hot loop.
 #pragma once
+#include <limits>
+
 #include "kdtrav/detail/expansion.hpp"
 #include "kdtrav/detail/inline.hpp"
 #include "kdtrav/limits.hpp"
@@ -26,57 +27,61 @@
 
 namespace kdtrav::detail {
 
-// A triangle vertex relative to the ray origin, rounded to float, and the largest
-// magnitude of its components (the filter's bound is in terms of it).
-struct RelativeVertex {
-    Vec3 p;
-    float max_abs = 0.0f;
+// The frame of the float filter: Woop, Benthin and Wald's ray-aligned shear (JCGT 2(1),
+// 2013). kz is the dominant axis of d; with s_x = d_kx / d_kz and s_y = d_ky / d_kz, a
+// vertex v, A = v − o, has the sheared coordinates x = A_kx − s_x·A_kz, y = A_ky − s_y·A_kz,
+// and for an edge a -> b
+//     U(a, b) = x_a·y_b − y_a·x_b = E(a, b) / d_kz   (exactly, with exact A, s_x, s_y),
+// with kx and ky swapped when d_kz < 0 so that U has the sign of E on every ray. The
+// shear is what makes the float evaluation accurate: the coordinates are of the size of
+// the triangle seen from the ray, not of its distance, so far and small triangles keep a
+// small relative error (the unsheared triple product of the same floats cancels by the
+// square of distance / size).
+//
+// A sheared vertex: its rounded coordinates, and the magnitudes the proof of the bound is
+// written in (docs/robustness.md section 7): size = |x| + |y|, and scale, which bounds the
+// rounding of x and y (|x − x*| <= 4u·(1 + 3u)·(|A_kx| + |s_x·A_kz|), the same for y) plus a term
+// 2^-100·(|A_kz| + 1) that covers underflowing products; +inf outside the range where no
+// intermediate can overflow, which makes the filter uncertain.
+struct ShearedVertex {
+    float x = 0.0f, y = 0.0f, z = 0.0f;  // z = A_kz, rounded: t is computed from it
+    float size = 0.0f, scale = 0.0f;
 };
 
-KDTRAV_INLINE constexpr RelativeVertex relative_vertex(const Vec3& v, const Vec3& org) {
-    const Vec3 p = v - org;
-    const float mx = abs(p[0]), my = abs(p[1]), mz = abs(p[2]);
-    const float m = mx > my ? mx : my;
-    return {p, m > mz ? m : mz};
+inline constexpr float kShearMaxScale = 0x1p60f;
+
+KDTRAV_INLINE constexpr ShearedVertex shear(const Vec3& v, const Vec3& org, int kx, int ky, int kz, float sx,
+                                            float sy) {
+    const Vec3 a = v - org;
+    const float px = sx * a[kz], py = sy * a[kz];
+    const float x = a[kx] - px, y = a[ky] - py;
+    const float scale = ((abs(a[kx]) + abs(px)) + (abs(a[ky]) + abs(py))) + 0x1p-100f * (abs(a[kz]) + 1.0f);
+    return {x, y, a[kz], abs(x) + abs(y), scale <= kShearMaxScale ? scale : std::numeric_limits<float>::infinity()};
 }
 
-// The filter's constants (the proof is docs/robustness.md section 7). With u = 2^-24,
-// γ(n) = n·u/(1 − n·u), and mA, mB the largest magnitudes of the rounded a − o, b − o:
-//   |E_float − E| <= (2·(γ(5) + 2u + u²) + σ)·‖d‖₁·mA·mB
-// inside the window below, σ < 2^-58 covering underflowing products; the computed scale
-// p = fl(fl(mA·mB)·fl(‖d‖₁)) and the bound fl(K·p) lose five roundings, (1 − u)^5. The
-// factor K is the smallest float with K·(1 − u)^5 >= 2·(γ(5) + 2u + u²) + σ:
-// (14 + 2^-17)·u (tests/test_exact_predicates.cpp checks both the inequality and that
-// one ulp less breaks it).
-inline constexpr float kEdgeFilterFactor = 0x1.c0001p-21f;
-// The window: mA·mB >= 2^-60 and 2^-90 <= p <= 2^100. Below, an underflowing product
-// (absolute error 2^-150) could exceed 2^-35 of the bound; above, a partial sum could
-// overflow.
-inline constexpr float kEdgeFilterMinProduct = 0x1p-60f;
-inline constexpr float kEdgeFilterMinScale = 0x1p-90f;
-inline constexpr float kEdgeFilterMaxScale = 0x1p100f;
+// The filter's constants. With u = 2^-24 the float U(a, b) is within
+//     5u·(1 + 2^-16)·(size_a·scale_b + size_b·scale_a) + 32u²·(1 + 2^-16)·scale_a·scale_b + 2^-126
+// of the exact U, and so is the bound computed in float below (the proof is
+// robustness.md section 7; the (1 + 2^-16) covers the terms of order u² and the
+// roundings of the bound's own computation, 2^-126 the products that underflow).
+inline constexpr float kShearFirstOrder = 0x1.40014p-22f;
+inline constexpr float kShearSecondOrder = 0x1.0001p-43f;
+inline constexpr float kShearAbsolute = 0x1p-126f;
 
-// E(a, b) in float, and whether its sign is certainly that of the exact E. A NaN or
-// infinite intermediate leaves the scale outside the window (or NaN), so it is never
-// certain. The factor is a parameter only so that tests can plant a too-small bound.
+// U(a, b) in float and whether its sign is certainly that of the exact E(a, b). NaN or
+// infinite bounds (a vertex out of range) are never exceeded. The constants come from
+// `Filter` only so that tests can plant a too-small bound.
 struct FilteredSide {
     float value = 0.0f;
     bool certain = false;
 };
 
-KDTRAV_INLINE constexpr FilteredSide filtered_side(const Vec3& d, float d_l1, const RelativeVertex& a,
-                                                   const RelativeVertex& b, float factor = kEdgeFilterFactor) {
-    const Vec3& A = a.p;
-    const Vec3& B = b.p;
-    const float cx = A[1] * B[2] - A[2] * B[1];
-    const float cy = A[2] * B[0] - A[0] * B[2];
-    const float cz = A[0] * B[1] - A[1] * B[0];
-    const float value = d[0] * cx + d[1] * cy + d[2] * cz;
-    const float product = a.max_abs * b.max_abs;
-    const float scale = product * d_l1;
-    const bool in_window =
-        product >= kEdgeFilterMinProduct && scale >= kEdgeFilterMinScale && scale <= kEdgeFilterMaxScale;
-    return {value, in_window && abs(value) > factor * scale};
+template <class Filter>
+KDTRAV_INLINE constexpr FilteredSide filtered_side(const ShearedVertex& a, const ShearedVertex& b) {
+    const float value = a.x * b.y - a.y * b.x;
+    const float bound = Filter::first_order * (a.size * b.scale + b.size * a.scale) +
+                        (Filter::second_order * (a.scale * b.scale) + kShearAbsolute);
+    return {value, abs(value) > bound};
 }
 
 // A certificate of E(a, b) = 0 that needs no arithmetic: each of the six terms
