@@ -166,6 +166,41 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
     EXPECT_GT(zeros, total / 20);
 }
 
+// The float evaluation with checked error-free steps: whenever it says exact, its value
+// is E; on grid inputs (small integers and halves, the axis-aligned hazards) it almost
+// always is, and on random floats of 24 bits almost never. Sparse mantissas catch a
+// product check that drops a term of Dekker's error.
+TEST(EdgeSide, FloatExactSideIsExactWhenItSaysSo) {
+    Random r(8);
+    int grid = 0, grid_exact = 0, random_exact = 0;
+    for (int i = 0; i < 60000; ++i) {
+        const bool on_grid = i % 3 == 0, sparse = i % 3 == 1;
+        const auto vec = [&] {
+            // Sparse mantissas (2^e·(1 + 2^-k)): products whose only inexact part is the
+            // product of the split's low halves.
+            const auto s = [&] {
+                const float m = 1.0f + std::ldexp(1.0f, -r.integer(12, 23));
+                return std::ldexp(r.integer(0, 1) ? m : -m, r.integer(-3, 3));
+            };
+            if (sparse) return Vec3{s(), s(), s()};
+            if (!on_grid) return r.vec(-10, 10);
+            const auto c = [&] { return static_cast<float>(r.integer(-64, 64)) * 0.5f; };
+            return Vec3{c(), c(), c()};
+        };
+        const Vec3 o = vec(), d = vec(), a = vec(), b = vec();
+        const Vec3 A = a - o, B = b - o;
+        const detail::FloatExactSide f = detail::float_exact_side(d, A, B);
+        grid += on_grid;
+        grid_exact += on_grid && f.exact;
+        random_exact += !on_grid && !sparse && f.exact;
+        if (f.exact) {
+            ASSERT_EQ(q(f.value), exact_E(o, d, a, b)) << "case " << i;
+        }
+    }
+    std::printf("float_exact_side: %d of %d grid cases exact, %d random\n", grid_exact, grid, random_exact);
+    EXPECT_GT(grid_exact, grid * 9 / 10);
+}
+
 // The double filter (exact differences): its factor covers γ(4)/(1 − u)^5, u = 2^-53.
 TEST(EdgeSide, DoubleFilterFactorCoversItsProof) {
     const Q u = Q(1) / Q(std::ldexp(1.0, 53));
@@ -231,9 +266,9 @@ FilterRun run_filter(std::uint32_t seed) {
             // U = E / |d_kz| exactly (the shear's sign convention).
             const Q e = exact_E(c.o, c.d, c.a, c.b) / abs(q(c.d[p.kz]));
             if (sign(e) != (f.value > 0.0f ? 1 : -1)) ++run.wrong;
-            const double bound = Filter::first_order * (static_cast<double>(a.size) * b.scale +
-                                                        static_cast<double>(b.size) * a.scale) +
-                                 Filter::second_order * static_cast<double>(a.scale) * b.scale + 0x1p-126;
+            const double bound =
+                Filter::first_order * (static_cast<double>(a.size) * b.scale + static_cast<double>(b.size) * a.scale) +
+                Filter::second_order * static_cast<double>(a.scale) * b.scale + 0x1p-126;
             run.worst_ratio = std::max(run.worst_ratio, (abs(q(f.value) - e) / q(bound)).convert_to<double>());
         }
     return run;

@@ -70,12 +70,15 @@ TEST(CandidateSet, AnswersAsEveryTriangle) {
     EXPECT_EQ(o.mismatches, 0u) << o.first;
 }
 
-// Teeth: with the widening cut to 1/16 of the bound, rays through vertices and along
-// edges are accepted by the float test where the exact line just misses the shrunk
-// margin. (A cut to 1/4 is not seen on these rays: the bound is a worst case.)
-TEST(CandidateSet, TooSmallWideningIsCaught) {
-    const Outcome o = compare_on_standard_scenes(1.0 / 16, 4000);
-    std::printf("widening / 16: %zu of %zu rays differ; first: %s\n", o.mismatches, o.rays, o.first.c_str());
+// Teeth. Since the triangle test decides exactly (EX), a triangle it accepts is crossed by
+// the exact line, whose boxes the line meets exactly: the widening is a margin for the
+// float test the set was first proven for, and cutting it no longer loses an answer. Boxes
+// shrunk by 1/16 of the bound do: rays through vertices and along edges touch the boxes
+// of the triangles they hit on their boundary.
+TEST(CandidateSet, ShrunkBoxesAreCaught) {
+    const Outcome o = compare_on_standard_scenes(-1.0 / 16, 4000);
+    std::printf("boxes shrunk by 1/16 of the bound: %zu of %zu rays differ; first: %s\n", o.mismatches, o.rays,
+                o.first.c_str());
     EXPECT_GT(o.mismatches, 0u);
 }
 

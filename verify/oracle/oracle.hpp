@@ -121,21 +121,6 @@ std::optional<Rational> line_crossing(Vec3 o, Vec3 d, const Triangle& tri);
 // does not lie in its plane, and CGAL's do_intersect(Line_3, Triangle_3) holds.
 bool line_crosses_cgal(Vec3 o, Vec3 d, const Triangle& tri);
 
-// The triangle test's predicate (triangle.hpp), exactly: the sign of the triple product
-// d · ((a − o) × (b − o)), the side of the line o + t·d on which the edge a -> b passes.
-// Boost rationals.
-int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b);
-
-// Whether the line o + t·d crosses the closed triangle transversally: the three edge
-// sides all >= 0 or all <= 0 and not all zero. A line in the triangle's plane, and any
-// line and a degenerate triangle, do not cross. When it crosses, the exact parameter of
-// the crossing point. Boost rationals.
-std::optional<Rational> line_crossing(Vec3 o, Vec3 d, const Triangle& tri);
-
-// The same question by CGAL, independently: the triangle is not degenerate, the line
-// does not lie in its plane, and CGAL's do_intersect(Line_3, Triangle_3) holds.
-bool line_crosses_cgal(Vec3 o, Vec3 d, const Triangle& tri);
-
 // Whether the three points are collinear (the triangle is degenerate). CGAL EPECK.
 bool degenerate(const Triangle& tri);
 

@@ -78,56 +78,76 @@ constexpr TriangleHit hit_at(float t, float u, float v, float tmin, float tmax, 
     return {true, t, u, v, exact_path};
 }
 
-// t, u, v of a crossing whose three sheared values the filter has certified (so all are
-// nonzero and of one sign, and so are their exact values in double below): the
-// watertight test's formulas, in double. A product of two floats is exact in double, so
-// the scaled barycentrics are the exact values of the rounded sheared coordinates, and
-// the sheared z coordinates sz·A_kz are exact too.
-KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, const ShearedVertex& a,
-                                                const ShearedVertex& b, const ShearedVertex& c, float tmin,
-                                                float tmax) {
+// The scaled barycentrics of a, b, c in double: the exact values of the sheared
+// products (a product of two floats is exact in double), and their sum.
+struct ShearedValues {
+    double u = 0.0, v = 0.0, w = 0.0, sum = 0.0;
+};
+
+KDTRAV_INLINE constexpr ShearedValues sheared_values(const ShearedVertex& a, const ShearedVertex& b,
+                                                     const ShearedVertex& c) {
     const double ax = static_cast<double>(a.x), ay = static_cast<double>(a.y);
     const double bx = static_cast<double>(b.x), by = static_cast<double>(b.y);
     const double cx = static_cast<double>(c.x), cy = static_cast<double>(c.y);
-    const double u = cx * by - cy * bx;
-    const double v = ax * cy - ay * cx;
-    const double w = bx * ay - by * ax;
+    const double u = cx * by - cy * bx, v = ax * cy - ay * cx, w = bx * ay - by * ax;
+    return {u, v, w, u + v + w};
+}
+
+// t, u, v of a crossing from its sheared values: the watertight test's formulas, in
+// double, with the sheared z coordinates sz·A_kz (exact in double too). When the filter
+// certified all three values they are nonzero and of one sign (robustness.md section 7).
+KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, const ShearedVertex& a,
+                                                const ShearedVertex& b, const ShearedVertex& c, const ShearedValues& x,
+                                                float tmin, float tmax) {
     const double sz = static_cast<double>(p.sz);
     const double az = sz * static_cast<double>(a.z), bz = sz * static_cast<double>(b.z),
                  cz = sz * static_cast<double>(c.z);
-    const double inv_det = 1.0 / (u + v + w);
-    return hit_at(static_cast<float>((u * az + v * bz + w * cz) * inv_det), static_cast<float>(v * inv_det),
-                  static_cast<float>(w * inv_det), tmin, tmax, false);
+    const double inv_det = 1.0 / x.sum;
+    return hit_at(static_cast<float>((x.u * az + x.v * bz + x.w * cz) * inv_det), static_cast<float>(x.v * inv_det),
+                  static_cast<float>(x.w * inv_det), tmin, tmax, false);
 }
 
-// Some edge is uncertain after the float filter: every edge's sign exactly (the zero
-// certificate first, then exact_side), and t, u, v from exact_side's double estimates of
-// E, t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz) (no cancellation in Σ E_i: all of one sign).
-// Out of line and cold: rays within the filter's bound of an edge.
-KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed& p, const Triangle& tri,
-                                                      const FilteredSide (&side)[3], float tmin, float tmax) {
-    const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
-    double w[3] = {};
-    int positive = 0, negative = 0;
-    for (int i = 0; i < 3; ++i) {
-        // Edge i is (v[i + 2], v[i + 1]) mod 3, the one opposite v[i].
-        const Vec3& first = v[i == 0 ? 2 : i - 1];
-        const Vec3& second = v[i == 2 ? 0 : i + 1];
-        if (!side[i].certain && certainly_zero(p.dir, first - p.org, second - p.org)) continue;
-        const ExactSide e = exact_side(p.org, p.dir, first, second);
-        positive += e.sign > 0;
-        negative += e.sign < 0;
-        w[i] = e.estimate;
-    }
-    if ((positive > 0 && negative > 0) || positive + negative == 0) return {false, 0, 0, 0, true};
+// t, u, v from exact_side's double estimates of the three edge values E_i (all of one
+// sign or zero, not all zero): t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz), with no
+// cancellation in Σ E_i. For the crossings whose sheared values cannot be trusted.
+KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, const Vec3 (&v)[3], float tmin,
+                                                float tmax) {
     const double org_k = static_cast<double>(p.org[p.kz]);
-    double num = 0.0, det = 0.0;
+    double num = 0.0, det = 0.0, w[3] = {};
     for (int i = 0; i < 3; ++i) {
+        w[i] = exact_side(p.org, p.dir, v[i == 0 ? 2 : i - 1], v[i == 2 ? 0 : i + 1]).estimate;
         num += w[i] * (static_cast<double>(v[i][p.kz]) - org_k);
         det += w[i];
     }
     return hit_at(static_cast<float>(num / (det * static_cast<double>(p.dir[p.kz]))), static_cast<float>(w[1] / det),
                   static_cast<float>(w[2] / det), tmin, tmax, true);
+}
+
+// Some edge is uncertain after the float filter. Its sign comes from the zero
+// certificate (float, exact) or else from exact_side; the certain edges keep theirs. A
+// crossing takes t, u, v from exact estimates: the sheared values of an uncertain edge
+// may have either sign, and with subnormal or far coordinates their t is not to be
+// trusted. Out of line and cold: rays within the filter's bound of an edge.
+KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed& p, const Triangle& tri,
+                                                      const FilteredSide (&side)[3], float tmin, float tmax) {
+    const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    int positive = 0, negative = 0;
+    bool exact = false;
+    for (int i = 0; i < 3; ++i) {
+        // Edge i is (v[i + 2], v[i + 1]) mod 3, the one opposite v[i].
+        const Vec3& first = v[i == 0 ? 2 : i - 1];
+        const Vec3& second = v[i == 2 ? 0 : i + 1];
+        int sign = side[i].value > 0.0f ? 1 : -1;
+        if (!side[i].certain) {
+            if (certainly_zero(p.dir, first - p.org, second - p.org)) continue;
+            exact = true;
+            sign = exact_side(p.org, p.dir, first, second).sign;
+        }
+        positive += sign > 0;
+        negative += sign < 0;
+    }
+    if ((positive > 0 && negative > 0) || positive + negative == 0) return {false, 0, 0, 0, exact};
+    return estimated_hit(p, v, tmin, tmax);
 }
 
 }  // namespace detail
@@ -151,7 +171,7 @@ KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, cons
         const detail::FilteredSide side[3] = {su, sv, sw};
         return detail::intersect_uncertain(p, tri, side, tmin, tmax);
     }
-    return detail::sheared_hit(p, a, b, c, tmin, tmax);
+    return detail::sheared_hit(p, a, b, c, detail::sheared_values(a, b, c), tmin, tmax);
 }
 
 }  // namespace kdtrav

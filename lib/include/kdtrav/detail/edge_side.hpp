@@ -106,13 +106,66 @@ constexpr bool difference_is_exact(float x, float y) {
     return (x - x_virtual) + (y_virtual - y) == 0.0f;
 }
 
+// E in float when every operation of its evaluation is exact, which error-free
+// transformations check: Knuth's two-sum for the sums, Dekker's two-product with
+// Veltkamp's split (4097 = 2^12 + 1) for the products, each exact when its error term is
+// zero. Inside the window (every nonzero |A_i|, |B_i|, |d_i| in [2^-20, 2^40]) every
+// intermediate is a multiple of 2^-129 and below 2^121, so the error terms are
+// representable and nothing overflows: the check is itself exact. Grid and dyadic
+// geometry (rays aimed at the vertices and edges of axis-aligned meshes, the cases that
+// put E at exactly zero) evaluates exactly, so its signs, zero included, cost about 200
+// float operations, where the double filter and the expansions would run in software
+// double on a Cortex-M4F.
+struct FloatSplit {
+    float hi, lo;
+};
+
+constexpr FloatSplit split(float a) {
+    const float c = 4097.0f * a;
+    const float hi = c - (c - a);
+    return {hi, a - hi};
+}
+
+constexpr bool product_is_exact(float a, float b) {
+    const float p = a * b;
+    const FloatSplit x = split(a), y = split(b);
+    return ((x.hi * y.hi - p) + x.hi * y.lo + x.lo * y.hi) + x.lo * y.lo == 0.0f;
+}
+
+constexpr bool in_exact_window(float x) {
+    const float m = abs(x);
+    return m == 0.0f || (m >= 0x1p-20f && m <= 0x1p40f);
+}
+
+struct FloatExactSide {
+    bool exact = false;
+    float value = 0.0f;
+};
+
+constexpr FloatExactSide float_exact_side(const Vec3& d, const Vec3& A, const Vec3& B) {
+    for (int i = 0; i < 3; ++i)
+        if (!in_exact_window(d[i]) || !in_exact_window(A[i]) || !in_exact_window(B[i])) return {};
+    float value = 0.0f;
+    bool exact = true;
+    for (int x = 0; x < 3; ++x) {
+        const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
+        const float p = A[y] * B[z], q = A[z] * B[y];
+        const float c = p - q, r = d[x] * c;
+        exact = exact && product_is_exact(A[y], B[z]) && product_is_exact(A[z], B[y]) && difference_is_exact(p, q) &&
+                product_is_exact(d[x], c) && difference_is_exact(value, -r);
+        value = value + r;
+    }
+    return {exact, value};
+}
+
 // The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
 // for the barycentrics. Each of its terms d_x·f·g is a product of three floats: f·g is
 // exact in double (48 bits), and two_product by the third gives an exact pair, so a sum
 // of such terms is an expansion whose exact value is E. Magnitudes stay in
 // [2^-447, 2^384], where every step is exact.
 //   - When the six differences a − o, b − o are exact in float (the common case), E is
-//     Σ_x d_x·(A_y·B_z − A_z·B_y) directly: 12 doubles.
+//     Σ_x d_x·(A_y·B_z − A_z·B_y) directly: in float when that is exact
+//     (float_exact_side), else by the double filter, else in 12 doubles.
 //   - Otherwise E = Σ_x d_x·(a×b + b×o + o×a)_x, which needs no difference: 36 doubles.
 struct ExactSide {
     int sign = 0;
@@ -168,6 +221,8 @@ KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const V
         exact_differences = exact_differences && difference_is_exact(a[i], o[i]) && difference_is_exact(b[i], o[i]);
     if (exact_differences) {
         const Vec3 A = a - o, B = b - o;
+        if (const FloatExactSide f = float_exact_side(d, A, B); f.exact)
+            return {f.value > 0.0f ? 1 : (f.value < 0.0f ? -1 : 0), static_cast<double>(f.value)};
         if (const ExactSide s = double_filter(d, A, B); s.sign != 2) return s;
         return expand<12>(d, [&](Expansion<12>& e, int x, int y, int z) {
             add_triple_product(e, A[y], B[z], d[x]);
