@@ -130,6 +130,10 @@ KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, co
 // trusted. Out of line and cold: rays within the filter's bound of an edge.
 KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed& p, const Triangle& tri,
                                                       const FilteredSide (&side)[3], float tmin, float tmax) {
+    // The three values sum to d · ((v1 − v0) × (v2 − v0)) = d · n: when the zero certificate
+    // shows d · n = 0 (a ray parallel to an axis-aligned triangle, or a degenerate one), they
+    // cannot all be of one sign unless all are zero: a miss either way.
+    if (certainly_zero(p.dir, tri.v1 - tri.v0, tri.v2 - tri.v0)) return {};
     const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
     int positive = 0, negative = 0;
     bool exact = false;
