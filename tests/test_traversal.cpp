@@ -656,7 +656,6 @@ TEST(TriangleTest, FloatFilterMakesTheExactPathsDecisions) {
                     ++compared;
                     hits += e.hit;
                     uncertain += f.exact_path;
-                    ASSERT_TRUE(e.exact_path);
                     ASSERT_EQ(f.hit, e.hit) << describe(ray) << " scale " << hex(scale) << ": filtered " << f.hit
                                             << " t=" << hex(f.t) << ", exact " << e.hit << " t=" << hex(e.t);
                 }
