@@ -114,11 +114,10 @@ TYPED_TEST(Streams, RandomAndHazardRaysAgreeWithRecursiveDirection) {
 // Direction components outside the fast range (tiny, subnormal, huge), whose split
 // distances take RayPrecomputed's division, next to ordinary rays.
 TYPED_TEST(Streams, TinyAndHugeDirectionComponents) {
-    const float odd[] = {1e-30f, -3e-39f, 0x1p-149f, 1e30f, -2e35f};
     std::uint32_t seed = 200;
     for (const TestTree& t : scenes()) {
-        std::vector<Ray> rays = testkit::mixed_rays(seed++, t.tree(), t.triangles, 1000);
-        for (std::size_t i = 0; i < rays.size(); i += 3) rays[i].dir[static_cast<int>(i % 3)] = odd[i % 5];
+        const std::vector<Ray> rays =
+            testkit::with_odd_direction_components(testkit::mixed_rays(seed++, t.tree(), t.triangles, 1000));
         expect_stream_agrees_both<TypeParam>(t, rays, "tiny and huge direction components");
     }
 }

@@ -530,6 +530,20 @@ TEST(TriangleTest, Regression_HitDistanceUnderflowsAt1e_19) {
     EXPECT_LE(std::abs(h.t - m), m * 1e-5f) << hex(h.t);
 }
 
+// Found by fuzz_differential (EX, a false miss), fixed in the library: a direction whose
+// dominant component is subnormal (2^-133) makes sz = fl(1 / d_kz) infinite, so the
+// sheared formula gave t = inf (or NaN) and rejected a crossing at t = 1.36e28, a finite
+// float. The reciprocal is now taken in double there. The fuzzer's input is kept as
+// fuzz/corpus/fuzz_differential/subnormal-dominant-direction.
+TEST(TriangleTest, Regression_SubnormalDominantDirectionComponent) {
+    const Triangle tri{{-0x1.8p-40f, -0x1.cp-40f, 0x1p-41f}, {0x1.8p-40f, 0x1p-39f, 0x1.393ecep+44f},
+                       {0x1p-40f, -0x1p-42f, -0x1.cp-40f}};
+    const Ray ray{{-0x1.4p-40f, -0x1p-40f, 0x1.8p-41f}, {0x1.750cp-134f, 0.0f, 0.0f}, 0.0f, kInf};
+    const TriangleHit h = intersect(TrianglePrecomputed(ray), tri, ray.tmin, ray.tmax);
+    ASSERT_TRUE(h.hit);
+    EXPECT_LE(std::abs(h.t / 1.3592400153232532e+28f - 1.0f), 1e-5f) << hex(h.t);
+}
+
 // A float sign * m * 2^e with a random 24-bit mantissa m in [1, 2) and e in [lo, hi]; for
 // e < -126 the value is a subnormal (the mantissa rounded to its grid by ldexp).
 float random_float(testkit::Rng& rng, int lo, int hi) {

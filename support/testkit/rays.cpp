@@ -261,6 +261,12 @@ std::vector<Ray> cell_boundary_rays(Rng& rng, const TreeView& tree, std::size_t 
     return out;
 }
 
+std::vector<Ray> with_odd_direction_components(std::vector<Ray> rays) {
+    const float odd[] = {1e-30f, -3e-39f, 0x1p-149f, 1e30f, -2e35f};
+    for (std::size_t i = 0; i < rays.size(); i += 3) rays[i].dir[static_cast<int>(i % 3)] = odd[i % 5];
+    return rays;
+}
+
 std::vector<Ray> mixed_rays(std::uint32_t seed, const TreeView& tree, std::span<const Triangle> triangles,
                             std::size_t count) {
     Rng rng(seed);

@@ -52,6 +52,11 @@ std::vector<Ray> cell_boundary_rays(Rng& rng, const TreeView& tree, std::size_t 
 std::vector<Ray> mixed_rays(std::uint32_t seed, const TreeView& tree, std::span<const Triangle> triangles,
                             std::size_t count);
 
+// `rays` with one direction component of every third ray replaced by a value outside the
+// fast range (tiny, subnormal, huge: 1e-30, -3e-39, 2^-149, 1e30, -2e35 in turn), whose
+// split distances take RayPrecomputed's division.
+std::vector<Ray> with_odd_direction_components(std::vector<Ray> rays);
+
 // Ways of making a ray malformed: NaN and infinite origin and direction components, the
 // zero direction (with +0 and -0), tmin > tmax, negative or NaN tmin, NaN tmax.
 inline constexpr std::size_t kMalformations = 31;

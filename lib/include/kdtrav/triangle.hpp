@@ -99,7 +99,10 @@ KDTRAV_INLINE constexpr ShearedValues sheared_values(const ShearedVertex& a, con
 KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, const ShearedVertex& a,
                                                 const ShearedVertex& b, const ShearedVertex& c, const ShearedValues& x,
                                                 float tmin, float tmax) {
-    const double sz = static_cast<double>(p.sz);
+    // sz = fl(1 / d_kz) is infinite for |d_kz| < 2^-128, where the crossing can still be
+    // at a float t: the reciprocal in double then (1/d is below 2^150 there).
+    const double sz = abs(p.sz) != std::numeric_limits<float>::infinity() ? static_cast<double>(p.sz)
+                                                                          : 1.0 / static_cast<double>(p.dir[p.kz]);
     const double az = sz * static_cast<double>(a.z), bz = sz * static_cast<double>(b.z),
                  cz = sz * static_cast<double>(c.z);
     const double inv_det = 1.0 / x.sum;
