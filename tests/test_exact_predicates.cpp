@@ -206,6 +206,10 @@ TEST(EdgeSide, DoubleFilterFactorCoversItsProof) {
     const Q u = Q(1) / Q(std::ldexp(1.0, 53));
     const Q one_minus_u5 = (1 - u) * (1 - u) * (1 - u) * (1 - u) * (1 - u);
     EXPECT_GE(q(detail::kDoubleFilterFactor) * one_minus_u5, 4 * u / (1 - 4 * u));
+    // With inexact float differences, exact double ones: products of doubles round,
+    // γ(5)/(1 − u)^7.
+    const Q one_minus_u7 = one_minus_u5 * (1 - u) * (1 - u);
+    EXPECT_GE(q(detail::kDoubleFilterFactor5) * one_minus_u7, 5 * u / (1 - 5 * u));
 }
 
 // The zero certificate is sound: whenever it holds, the exact E is zero; and it holds

@@ -198,21 +198,47 @@ constexpr ExactSide expand(const Vec3& d, Terms terms) {
 // against a few hundred for the expansion (software double on a Cortex-M4F).
 inline constexpr double kDoubleFilterFactor = 0x1.0000000001p-51;
 
-constexpr ExactSide double_filter(const Vec3& d, const Vec3& A, const Vec3& B) {
+// The same filter when the float differences are inexact but the double ones are exact
+// (the usual case: the exponents of a vertex and the origin within 29 of each other):
+// the products of two doubles round too, five roundings per term, covered by
+// K = 5u·(1 + 2^-40) (γ(5)/(1 − u)^7, the permanent's own seven). It spares such edges the
+// 36-double expansion, whose growth is quadratic.
+inline constexpr double kDoubleFilterFactor5 = 0x1.40000000014p-51;
+
+struct DoubleVec {
+    double e[3];
+};
+
+constexpr ExactSide double_filter(const Vec3& d, const DoubleVec& A, const DoubleVec& B, double factor) {
     double value = 0.0, permanent = 0.0;
     for (int x = 0; x < 3; ++x) {
         const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
-        const double p = static_cast<double>(A[y]) * static_cast<double>(B[z]);
-        const double q = static_cast<double>(A[z]) * static_cast<double>(B[y]);
+        const double p = A.e[y] * B.e[z];
+        const double q = A.e[z] * B.e[y];
         const double dx = static_cast<double>(d[x]);
         value += dx * (p - q);
         permanent += (dx < 0.0 ? -dx : dx) * ((p < 0.0 ? -p : p) + (q < 0.0 ? -q : q));
     }
     if (permanent == 0.0) return {0, 0.0};
-    const double bound = kDoubleFilterFactor * permanent;
+    const double bound = factor * permanent;
     if (value > bound) return {1, value};
     if (value < -bound) return {-1, value};
     return {2, 0.0};
+}
+
+constexpr DoubleVec to_double(const Vec3& v) {
+    return {{static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])}};
+}
+
+// v − o in double, and whether every component is exact (two-sum's error is zero).
+constexpr bool double_difference(const Vec3& v, const Vec3& o, DoubleVec& out) {
+    bool exact = true;
+    for (int i = 0; i < 3; ++i) {
+        const ExactPair s = two_sum(static_cast<double>(v[i]), -static_cast<double>(o[i]));
+        out.e[i] = s.hi;
+        exact = exact && s.lo == 0.0;
+    }
+    return exact;
 }
 
 KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
@@ -223,12 +249,16 @@ KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const V
         const Vec3 A = a - o, B = b - o;
         if (const FloatExactSide f = float_exact_side(d, A, B); f.exact)
             return {f.value > 0.0f ? 1 : (f.value < 0.0f ? -1 : 0), static_cast<double>(f.value)};
-        if (const ExactSide s = double_filter(d, A, B); s.sign != 2) return s;
+        if (const ExactSide s = double_filter(d, to_double(A), to_double(B), kDoubleFilterFactor); s.sign != 2)
+            return s;
         return expand<12>(d, [&](Expansion<12>& e, int x, int y, int z) {
             add_triple_product(e, A[y], B[z], d[x]);
             add_triple_product(e, -A[z], B[y], d[x]);
         });
     }
+    DoubleVec A{}, B{};
+    if (double_difference(a, o, A) && double_difference(b, o, B))
+        if (const ExactSide s = double_filter(d, A, B, kDoubleFilterFactor5); s.sign != 2) return s;
     return expand<36>(d, [&](Expansion<36>& e, int x, int y, int z) {
         add_triple_product(e, a[y], b[z], d[x]);
         add_triple_product(e, -a[z], b[y], d[x]);
