@@ -18,7 +18,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
-#include <new>
+#include <optional>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -80,39 +80,42 @@ void trace_stream(const TreeView& tree, std::span<const Ray> rays, const Interse
     static_assert(K >= 1, "a stream has at least one ray in flight");
     using Observer = std::remove_pointer_t<decltype(observer_of(std::size_t{0}))>;
     using Slot = StreamSlot<Q, Walk, Intersector, Observer>;
-    // A slot is reused by constructing the next ray's state over the finished one.
-    static_assert(std::is_trivially_destructible_v<Slot>, "a finished slot is reused without a destructor call");
-
-    alignas(Slot) std::byte storage[K][sizeof(Slot)];
-    Slot* slots[K];
+    // A finished slot is reused by emplacing the next ray's state in it (StreamSlot holds
+    // references, so it is built in place, never assigned).
+    std::optional<Slot> slots[K];
+    std::uint32_t order[K];  // order[0, live): the live slots, in turn order
     std::size_t next = 0;
-    // Starts the next ray of the batch that has a walk in `at`, answering on the way those
-    // that have none (malformed rays, rays that miss the scene box); null at the batch's end.
-    const auto start = [&](void* at) -> Slot* {
+    // Starts the next ray of the batch that has a walk in slots[k], answering on the way
+    // those that have none (malformed rays, rays that miss the scene box); false at the
+    // batch's end.
+    const auto start = [&](std::uint32_t k) {
         while (next < rays.size()) {
             const std::size_t i = next++;
-            Slot* s = ::new (at) Slot(tree, rays[i], i, intersector, observer_of(i));
-            if (s->walking()) return s;
-            hits[i] = s->query.best;
+            const Slot& s = slots[k].emplace(tree, rays[i], i, intersector, observer_of(i));
+            if (s.walking()) return true;
+            hits[i] = s.query.best;
         }
-        return nullptr;
+        return false;
     };
     std::uint32_t live = 0;
-    while (live < K && (slots[live] = start(storage[live]))) ++live;
+    while (live < K && start(live)) {
+        order[live] = live;
+        ++live;
+    }
     while (live > 0) {
         for (std::uint32_t k = 0; k < live;) {
-            Slot& s = *slots[k];
+            Slot& s = *slots[order[k]];
             if (take_turn(tree.nodes.data(), s)) {
                 ++k;
                 continue;
             }
             hits[s.ray] = s.query.best;
-            if ((slots[k] = start(slots[k]))) {
+            if (start(order[k])) {
                 ++k;
                 continue;
             }
             // The batch has no ray left: the last live slot moves here and runs this round.
-            slots[k] = slots[--live];
+            order[k] = order[--live];
         }
     }
 }
