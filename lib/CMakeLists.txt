@@ -7,6 +7,7 @@ add_library(kdtrav STATIC
   src/clip.cpp
   src/event_sweep.cpp
   src/image.cpp
+  src/leaf_blocks.cpp
   src/rope_trees.cpp
   src/ropes.cpp
   src/tree.cpp

@@ -51,6 +51,18 @@ struct PreparedVariant {
     Status status = Status::ok;
 
     explicit PreparedVariant(const TreeView& tree) : aux(V::aux_bytes(tree)) { status = V::prepare(tree, aux, data); }
+
+    // With the mesh the tree was built over, for a variant that lays out data of the mesh
+    // too (leafblock-direction's blocks); any other variant is prepared from the tree.
+    PreparedVariant(const TreeView& tree, std::span<const Triangle> mesh) {
+        if constexpr (requires { V::prepare(tree, mesh, std::span<std::byte>{}, data); }) {
+            aux.resize(V::block_bytes(tree));
+            status = V::prepare(tree, mesh, aux, data);
+        } else {
+            aux.resize(V::aux_bytes(tree));
+            status = V::prepare(tree, aux, data);
+        }
+    }
 };
 
 }  // namespace kdtrav::support

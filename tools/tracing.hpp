@@ -39,11 +39,12 @@ std::vector<int> packet_widths_from(const ParsedArgs& args, bool many);
 // "packet-W", checked with require_variant.
 std::string packet_variant_name(int width);
 
-// Prepares V for the scene's tree, or throws Failure naming the variant and the status.
+// Prepares V for the scene's tree (and its mesh, for a variant that lays the mesh out), or
+// throws Failure naming the variant and the status.
 // Returned by move: the aux vector keeps its buffer, so spans in data stay valid.
 template <class V>
 support::PreparedVariant<V> prepare_or_fail(const support::BuiltScene& scene) {
-    support::PreparedVariant<V> prepared(scene.tree());
+    support::PreparedVariant<V> prepared(scene.tree(), scene.triangles);
     if (prepared.status != Status::ok)
         throw Failure(std::string("variant ") + V::name +
                       " cannot be prepared for this tree: " + status_name(prepared.status));

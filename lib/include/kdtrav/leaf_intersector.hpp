@@ -36,6 +36,10 @@ public:
             return true;
         }
 
+        // For leaf-level tests of the same triangles (detail/leaf_block_test.hpp).
+        constexpr const Mesh& mesh() const { return mesh_; }
+        constexpr const TrianglePrecomputed& precomputed() const { return pre_; }
+
     private:
         Mesh mesh_;  // a span or an IndexedMesh: a view, cheap to copy
         TrianglePrecomputed pre_;

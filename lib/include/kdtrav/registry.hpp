@@ -13,6 +13,7 @@
 #include "kdtrav/variants/backtrack.hpp"
 #include "kdtrav/variants/branchless.hpp"
 #include "kdtrav/variants/brute_force.hpp"
+#include "kdtrav/variants/leafblock_direction.hpp"
 #include "kdtrav/variants/packet.hpp"
 #include "kdtrav/variants/pushdown.hpp"
 #include "kdtrav/variants/recursive_direction.hpp"
@@ -38,8 +39,8 @@ struct VariantList {
 using Variants =
     VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart, ShortStackPushdown,
                 StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless, Branchless2v, RecursiveDirection2v, Ropes,
-                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, Packet4, Packet8, Packet16, EntryPacket4,
-                EntryPacket8, EntryPacket16, Stream4, Stream8>;
+                RopeTrees, Backtrack, SparseBoxes, TreeletDirection, LeafblockDirection, Packet4, Packet8, Packet16,
+                EntryPacket4, EntryPacket8, EntryPacket16, Stream4, Stream8>;
 
 static_assert(
     []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),

@@ -43,20 +43,34 @@ namespace kdtrav::detail {
 // rounding of x and y (|x − x*| <= 4u·(1 + 3u)·(|A_kx| + |s_x·A_kz|), the same for y) plus a term
 // 2^-100·(|A_kz| + 1) that covers underflowing products; +inf outside the range where no
 // intermediate can overflow, which makes the filter uncertain.
-struct ShearedVertex {
-    float x = 0.0f, y = 0.0f, z = 0.0f;  // z = A_kz, rounded: t is computed from it
-    float size = 0.0f, scale = 0.0f;
+//
+// The shear and the filter are written once over a lane type F: float here (the
+// triangle test), or four SSE2 lanes (detail/lanes_sse2.hpp: the leaf blocks' early
+// reject), which must reach the scalar test's decision for each lane with the same
+// operations in the same order. F provides + - * and abs, and these two:
+template <class F>
+struct ShearedLanes {
+    F x{}, y{}, z{};  // z = A_kz, rounded: t is computed from it
+    F size{}, scale{};
 };
+using ShearedVertex = ShearedLanes<float>;
 
 inline constexpr float kShearMaxScale = 0x1p60f;
 
-KDTRAV_INLINE constexpr ShearedVertex shear(const Vec3& v, const Vec3& org, int kx, int ky, int kz, float sx,
-                                            float sy) {
-    const Vec3 a = v - org;
-    const float px = sx * a[kz], py = sy * a[kz];
-    const float x = a[kx] - px, y = a[ky] - py;
-    const float scale = ((abs(a[kx]) + abs(px)) + (abs(a[ky]) + abs(py))) + 0x1p-100f * (abs(a[kz]) + 1.0f);
-    return {x, y, a[kz], abs(x) + abs(y), scale <= kShearMaxScale ? scale : std::numeric_limits<float>::infinity()};
+// The scale, or +inf where it exceeds kShearMaxScale (or is NaN).
+constexpr float within_max_scale(float scale) {
+    return scale <= kShearMaxScale ? scale : std::numeric_limits<float>::infinity();
+}
+constexpr bool exceeds(float value, float bound) { return value > bound; }
+
+// V3 is Vec3 for F = float; a vertex and the origin, as three lanes of F each, otherwise.
+template <class V3, class F>
+KDTRAV_INLINE constexpr ShearedLanes<F> shear(const V3& v, const V3& org, int kx, int ky, int kz, F sx, F sy) {
+    const V3 a = v - org;
+    const F px = sx * a[kz], py = sy * a[kz];
+    const F x = a[kx] - px, y = a[ky] - py;
+    const F scale = ((abs(a[kx]) + abs(px)) + (abs(a[ky]) + abs(py))) + F(0x1p-100f) * (abs(a[kz]) + F(1.0f));
+    return {x, y, a[kz], abs(x) + abs(y), within_max_scale(scale)};
 }
 
 // The filter's constants. With u = 2^-24 the float U(a, b) is within
@@ -71,17 +85,19 @@ inline constexpr float kShearAbsolute = 0x1p-126f;
 // U(a, b) in float and whether its sign is certainly that of the exact E(a, b). NaN or
 // infinite bounds (a vertex out of range) are never exceeded. The constants come from
 // `Filter` only so that tests can plant a too-small bound.
-struct FilteredSide {
-    float value = 0.0f;
-    bool certain = false;
+template <class F>
+struct FilteredLanes {
+    F value{};
+    decltype(exceeds(F{}, F{})) certain{};  // bool for float, a lane mask for SIMD lanes
 };
+using FilteredSide = FilteredLanes<float>;
 
-template <class Filter>
-KDTRAV_INLINE constexpr FilteredSide filtered_side(const ShearedVertex& a, const ShearedVertex& b) {
-    const float value = a.x * b.y - a.y * b.x;
-    const float bound = Filter::first_order * (a.size * b.scale + b.size * a.scale) +
-                        (Filter::second_order * (a.scale * b.scale) + kShearAbsolute);
-    return {value, abs(value) > bound};
+template <class Filter, class F>
+KDTRAV_INLINE constexpr FilteredLanes<F> filtered_side(const ShearedLanes<F>& a, const ShearedLanes<F>& b) {
+    const F value = a.x * b.y - a.y * b.x;
+    const F bound = F(Filter::first_order) * (a.size * b.scale + b.size * a.scale) +
+                    (F(Filter::second_order) * (a.scale * b.scale) + F(kShearAbsolute));
+    return {value, exceeds(abs(value), bound)};
 }
 
 // A certificate of E(a, b) = 0 that needs no arithmetic: each of the six terms

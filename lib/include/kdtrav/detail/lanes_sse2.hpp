@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: Apache-2.0
+// Four float lanes in SSE2 (the x86-64 baseline), with the operations the shear and the
+// edge filter of detail/edge_side.hpp are written in, so that the leaf blocks'
+// early reject (detail/leaf_block_test.hpp) runs the scalar test's formulas on four
+// triangles at once. Each operation is the IEEE single operation of the scalar code,
+// lane by lane (addps, subps, mulps round as addss, subss, mulss; nothing is contracted).
+//
+// abs clears the sign bit, where kdtrav::abs returns -0 for -0 and keeps a NaN's sign:
+// the filter uses abs only in sums of nonnegative terms with a positive constant and in
+// comparisons, where the sign of a zero or of a NaN changes no result, so the certain
+// masks are the scalar test's bools, lane by lane.
+#pragma once
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+#include "kdtrav/detail/edge_side.hpp"
+#include "kdtrav/detail/inline.hpp"
+
+#define KDTRAV_LANES_SSE2 1
+
+namespace kdtrav::detail::sse2 {
+
+struct Mask4 {
+    __m128 m;
+};
+
+struct Float4 {
+    __m128 v;
+
+    KDTRAV_INLINE Float4() : v(_mm_setzero_ps()) {}
+    KDTRAV_INLINE explicit Float4(__m128 x) : v(x) {}
+    KDTRAV_INLINE Float4(float f) : v(_mm_set1_ps(f)) {}  // broadcast, as the formulas' constants
+    KDTRAV_INLINE static Float4 load(const float* aligned) { return Float4(_mm_load_ps(aligned)); }
+};
+
+KDTRAV_INLINE Float4 operator+(Float4 a, Float4 b) { return Float4(_mm_add_ps(a.v, b.v)); }
+KDTRAV_INLINE Float4 operator-(Float4 a, Float4 b) { return Float4(_mm_sub_ps(a.v, b.v)); }
+KDTRAV_INLINE Float4 operator*(Float4 a, Float4 b) { return Float4(_mm_mul_ps(a.v, b.v)); }
+KDTRAV_INLINE Float4 abs(Float4 a) { return Float4(_mm_andnot_ps(_mm_set1_ps(-0.0f), a.v)); }
+
+// within_max_scale and exceeds of edge_side.hpp: a NaN compares false, as in the scalar code.
+KDTRAV_INLINE Float4 within_max_scale(Float4 scale) {
+    const __m128 ok = _mm_cmple_ps(scale.v, _mm_set1_ps(kShearMaxScale));
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    return Float4(_mm_or_ps(_mm_and_ps(ok, scale.v), _mm_andnot_ps(ok, inf)));
+}
+KDTRAV_INLINE Mask4 exceeds(Float4 value, Float4 bound) { return {_mm_cmpgt_ps(value.v, bound.v)}; }
+
+KDTRAV_INLINE Mask4 operator&(Mask4 a, Mask4 b) { return {_mm_and_ps(a.m, b.m)}; }
+KDTRAV_INLINE Mask4 operator|(Mask4 a, Mask4 b) { return {_mm_or_ps(a.m, b.m)}; }
+KDTRAV_INLINE Mask4 operator^(Mask4 a, Mask4 b) { return {_mm_xor_ps(a.m, b.m)}; }
+KDTRAV_INLINE Mask4 positive(Float4 a) { return {_mm_cmpgt_ps(a.v, _mm_setzero_ps())}; }
+// Bit i: lane i is set.
+KDTRAV_INLINE unsigned bits(Mask4 a) { return static_cast<unsigned>(_mm_movemask_ps(a.m)); }
+
+// A vertex (or the origin) as three lanes of Float4, for shear()'s V3.
+struct Lanes3 {
+    Float4 e[3];
+    KDTRAV_INLINE Float4 operator[](int axis) const { return e[axis]; }
+};
+
+KDTRAV_INLINE Lanes3 operator-(const Lanes3& a, const Lanes3& b) {
+    return {{a.e[0] - b.e[0], a.e[1] - b.e[1], a.e[2] - b.e[2]}};
+}
+
+// detail::opposite (triangle.hpp), lane by lane: both signs certain and different.
+KDTRAV_INLINE Mask4 opposite(const FilteredLanes<Float4>& a, const FilteredLanes<Float4>& b) {
+    return a.certain & b.certain & (positive(a.value) ^ positive(b.value));
+}
+
+}  // namespace kdtrav::detail::sse2
+#endif
