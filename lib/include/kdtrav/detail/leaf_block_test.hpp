@@ -78,7 +78,7 @@ struct LaidOutBlocks {
     const TriangleBlock* blocks;
 
     KDTRAV_INLINE const TriangleBlock& block(std::uint32_t at, const std::uint32_t*, unsigned) {
-        return blocks[at / 4];
+        return blocks[at / kBlockLanes];
     }
     KDTRAV_INLINE Triangle triangle(const TriangleBlock& b, unsigned lane, std::uint32_t) const {
         return b.triangle(lane);
