@@ -46,7 +46,8 @@ constexpr const char* query_label(Query q) { return q == Query::any_hit ? "any h
 
 template <class V>
 class Packets : public ::testing::Test {};
-using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16, EntryPacket4, EntryPacket8, EntryPacket16>;
+using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16, EntryPacket4, EntryPacket8, EntryPacket16, OmniPacket4,
+                                     OmniPacket8, OmniPacket16>;
 TYPED_TEST_SUITE(Packets, PacketTypes, testkit::VariantTestName);
 
 // Traces rays in consecutive packets of V::lanes (a short tail is left out) and each ray
@@ -426,6 +427,149 @@ TEST(EntrySearch, WideningIsNondecreasing) {
     EXPECT_EQ(bad, 0u);
 }
 
+// OMNIDIRECTIONAL PACKETS (packet-omni-4/8/16). The Packets.* tests above run on them
+// too (mixed octants in every hazard packet, malformed lanes, every octant in one
+// packet), with every lane bit-identical to recursive-direction, closest and any hit, and
+// the lanes' events adding up to the single-ray ones: each lane visits its own nodes in
+// its own order, so these sums hold exactly. What is particular to them: rays of every
+// direction from shared origins (Tsakok et al.'s case, where the packet stays whole), and
+// origins on split planes or within 2^-126 of them, where a lane needs both children with
+// the one away from its origin first, and lanes of one packet disagree on which child
+// comes first: the packet enters a node twice, for its lanes and later for its reversed
+// ones (omni_step). Stack depths are the packet's, at most tree.depth (one pending entry
+// per ancestor), which expect_lanes_agree checks; they are not the lanes' own.
+
+template <class V>
+class OmniPackets : public ::testing::Test {};
+using OmniTypes = ::testing::Types<OmniPacket4, OmniPacket8, OmniPacket16>;
+TYPED_TEST_SUITE(OmniPackets, OmniTypes, testkit::VariantTestName);
+
+// The octant-split packet variant of the same width.
+template <class V>
+using OctantPacket = PacketT<V::lanes>;
+
+// Counts, per packet, the inner nodes it enters more than once (for reversed lanes).
+struct ReentryCounter : TraversalStats {
+    std::vector<std::uint32_t> entered;
+    std::uint64_t reentries = 0;
+
+    void packet_inner_node(std::uint32_t index, detail::LaneMask, bool) { entered.push_back(index); }
+    void end_packet() {
+        std::sort(entered.begin(), entered.end());
+        reentries += static_cast<std::uint64_t>(entered.end() - std::unique(entered.begin(), entered.end()));
+        entered.clear();
+    }
+};
+
+template <class V>
+std::uint64_t reentries(const TestTree& t, std::span<const Ray> rays) {
+    const auto p = prepared<V>(t.tree());
+    ReentryCounter counter;
+    for (std::size_t first = 0; first + V::lanes <= rays.size(); first += V::lanes) {
+        Hit hits[V::lanes];
+        trace_packet<V>(p.data, std::span<const Triangle>(t.triangles),
+                        std::span<const Ray, V::lanes>(rays.data() + first, V::lanes), std::span<Hit, V::lanes>(hits),
+                        counter);
+        counter.end_packet();
+    }
+    return counter.reentries;
+}
+
+// A direction uniform in the cube [-1, 1]^3, so every octant, with a zero component now
+// and then (a ray parallel to, or lying in, the planes of that axis).
+Vec3 any_direction(testkit::Rng& rng) {
+    Vec3 d;
+    for (int a = 0; a < 3; ++a) d[a] = rng.chance(5) ? rng.signed_zero() : rng.uniform(-1.0f, 1.0f);
+    if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) d[0] = 1.0f;
+    return d;
+}
+
+// Rays of every direction from shared origins (a hit point's ambient-occlusion or
+// diffuse rays): the origins are points inside the box and triangle vertices, each the
+// origin of 4 packets' worth of rays, some starting at tmin > 0. Every lane as
+// recursive-direction, and the packet, not split, classifies fewer nodes than the octant
+// groups of packet-N on the same packets.
+TYPED_TEST(OmniPackets, RaysOfEveryDirectionFromSharedOrigins) {
+    testkit::Rng rng(300);
+    for (const TestTree& t : scenes()) {
+        std::vector<Ray> rays;
+        for (int k = 0; k < 24; ++k) {
+            const Triangle& tri = t.triangles[rng.below(static_cast<std::uint32_t>(t.triangles.size()))];
+            const Vec3 o = k % 2 ? rng.point_in(t.tree().bounds) : k % 4 ? tri.v0 : tri.v2;
+            for (std::uint32_t i = 0; i < 4 * TypeParam::lanes; ++i) {
+                Ray r{o, any_direction(rng)};
+                if (rng.chance(20)) r.tmin = rng.uniform(0.0f, 0.5f);
+                rays.push_back(r);
+            }
+        }
+        const PacketStats omni = expect_lanes_agree<TypeParam, Query::closest_hit>(t, rays, "shared origins");
+        expect_lanes_agree<TypeParam, Query::any_hit>(t, rays, "shared origins");
+        const PacketStats octant = packet_work<OctantPacket<TypeParam>>(t, rays);
+        EXPECT_LT(omni.packet_classified, octant.packet_classified);
+    }
+}
+
+// Origins on split planes: a point moved onto the planes of eight ancestors at once and
+// the centers of flat cells (inner_eyes), and points one ulp to either side of a plane,
+// with rays of every direction, some lying in the plane; and lanes whose distance to a
+// plane they move away from underflows (a huge direction component on its axis, the origin
+// an ulp off), which cross_split sends to both children, the one away from the origin
+// first. Lanes of one packet then disagree on the order, and the packets must enter some
+// nodes twice, for their reversed lanes.
+TYPED_TEST(OmniPackets, OriginsInAndNextToSplitPlanes) {
+    testkit::Rng rng(310);
+    std::uint64_t twice = 0;
+    for (const TestTree& t : scenes()) {
+        std::size_t flat = 0;
+        std::vector<Vec3> origins = inner_eyes(t.tree(), 8, flat);
+        const std::size_t on_planes = origins.size();
+        for (std::size_t k = 1; k < on_planes; ++k)
+            for (int a = 0; a < 3; ++a)
+                for (const float toward : {-INFINITY, INFINITY}) {
+                    Vec3 o = origins[k];
+                    o[a] = std::nextafter(o[a], toward);
+                    origins.push_back(o);
+                }
+        std::vector<Ray> rays;
+        for (const Vec3& o : origins)
+            for (std::uint32_t i = 0; i < 2 * TypeParam::lanes; ++i) {
+                Ray r{o, any_direction(rng)};
+                const int a = static_cast<int>(rng.below(3));
+                if (rng.chance(25)) r.dir[a] = rng.signed_zero();                        // in a plane of axis a
+                if (rng.chance(25)) r.dir[a] = (rng.chance(50) ? 0x1p110f : -0x1p110f);  // underflowing distances
+                rays.push_back(r);
+            }
+        expect_lanes_agree_both<TypeParam>(t, rays, "origins in and next to split planes");
+        twice += reentries<TypeParam>(t, rays);
+    }
+    EXPECT_GT(twice, 0u) << "no packet had reversed lanes: the test does not reach the deferred path";
+}
+
+// Mixed octants and malformed lanes (NaN, zero direction, tmin > tmax, ...) in packets of
+// one origin: the malformed lanes miss at their tmax, the others are answered as alone.
+TYPED_TEST(OmniPackets, MalformedLanesAmongSharedOriginRays) {
+    const TestTree t = testkit::build_test_tree(testkit::box_scene(320, 40));
+    testkit::Rng rng(321);
+    std::vector<Ray> rays;
+    const Vec3 o = (t.tree().bounds.lo + t.tree().bounds.hi) * 0.5f;
+    for (std::uint32_t i = 0; i < 8 * TypeParam::lanes; ++i) rays.push_back(Ray{o, any_direction(rng)});
+    for (std::size_t i = 0; i < rays.size(); i += 3) rays[i] = testkit::malformed(rays[i], i % testkit::kMalformations);
+    expect_lanes_agree_both<TypeParam>(t, rays, "malformed lanes among shared-origin rays");
+    const auto p = prepared<TypeParam>(t.tree());
+    for (std::size_t first = 0; first + TypeParam::lanes <= rays.size(); first += TypeParam::lanes) {
+        Hit hits[TypeParam::lanes];
+        trace_packet<TypeParam>(p.data, std::span<const Triangle>(t.triangles),
+                                std::span<const Ray, TypeParam::lanes>(rays.data() + first, TypeParam::lanes),
+                                std::span<Hit, TypeParam::lanes>(hits));
+        for (std::uint32_t i = 0; i < TypeParam::lanes; ++i) {
+            const Ray& r = rays[first + i];
+            if (is_well_formed(r)) continue;
+            EXPECT_FALSE(hits[i].found()) << describe(r);
+            EXPECT_TRUE(testkit::same_bits(hits[i].t, r.tmax)) << describe(r);
+        }
+    }
+}
+
 TEST(Packets, NamesAndLanesAreRegistered) {
     static_assert(PacketVariant<Packet4> && PacketVariant<Packet8> && PacketVariant<Packet16>);
     static_assert(!PacketVariant<RecursiveDirection>);
@@ -435,6 +579,10 @@ TEST(Packets, NamesAndLanesAreRegistered) {
     static_assert(PacketVariant<EntryPacket4> && PacketVariant<EntryPacket8> && PacketVariant<EntryPacket16>);
     EXPECT_STREQ(EntryPacket4::name, "packet-entry-4");
     EXPECT_STREQ(EntryPacket16::name, "packet-entry-16");
+    static_assert(PacketVariant<OmniPacket4> && PacketVariant<OmniPacket8> && PacketVariant<OmniPacket16>);
+    EXPECT_STREQ(OmniPacket4::name, "packet-omni-4");
+    EXPECT_STREQ(OmniPacket8::name, "packet-omni-8");
+    EXPECT_STREQ(OmniPacket16::name, "packet-omni-16");
 }
 
 }  // namespace

@@ -7,8 +7,9 @@
 // `rays` and `hits` are spans (or arrays) of exactly V::lanes elements; hits[i] is the
 // answer for rays[i], bit for bit what trace<RecursiveDirection> gives that ray alone, and
 // a miss for a malformed one. Rays whose directions have different sign bits may share a
-// packet (it is split by octant), but coherent packets (neighbouring pixels of a tile,
-// shadow rays towards one light) are what make packets fast.
+// packet (packet-N splits it by octant, packet-omni-N walks it whole), but coherent
+// packets (neighbouring pixels of a tile, shadow rays towards one light) are what make
+// packets fast.
 #pragma once
 #include <bit>
 #include <cstdint>

@@ -39,6 +39,7 @@
 #include <bit>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <utility>
 
 #include "kdtrav/detail/packet_crossing_sse2.hpp"
@@ -76,12 +77,14 @@ struct PacketRays {
     float org[3][Lanes];
     float inv_dir[3][Lanes];
     float divisor[3][Lanes];
+    std::int32_t negative[3][Lanes];  // the direction's sign bit: cross_split's near child is the right one
 
     constexpr void set(std::uint32_t lane, const RayPrecomputed& pre) {
         for (int a = 0; a < 3; ++a) {
             org[a][lane] = pre.org[a];
             inv_dir[a][lane] = pre.inv_dir[a];
             divisor[a][lane] = pre.divisor[a];
+            negative[a][lane] = pre.dir_negative[a] ? 1 : 0;
         }
     }
 };
@@ -133,13 +136,26 @@ struct LaneObserver {
 template <class O>
 inline constexpr bool is_budget_meter<LaneObserver<O>> = is_budget_meter<O>;
 
-// A pending far child: its node, the lanes whose interval in it is not empty, and the
+// How a packet walks: split by octant (packet-N), the same from each octant group's entry
+// node (packet-entry-N), or all lanes together whatever their directions (packet-omni-N).
+enum class PacketWalk { octant_groups, entry_search, omnidirectional };
+
+// What an omnidirectional entry owes its reversed lanes (omni_step): they need the entry's
+// sibling after it, with the intervals their parent's classification gives them there.
+struct Deferral {
+    std::uint32_t parent;  // the node whose two children the reversed lanes visit
+    LaneMask reversed;     // the entry's interval of these lanes is their interval at parent
+};
+struct NoDeferral {};
+
+// A pending child: its node, the lanes whose interval in it is not empty, and the
 // intervals.
-template <std::uint32_t Lanes>
+template <std::uint32_t Lanes, PacketWalk Walk>
 struct PacketEntry {
     std::uint32_t node;
     LaneMask lanes;
     LaneIntervals<Lanes> t;
+    [[no_unique_address]] std::conditional_t<Walk == PacketWalk::omnidirectional, Deferral, NoDeferral> deferral;
 };
 
 // The near and far children of an inner node for every lane (cross_split per lane).
@@ -217,6 +233,81 @@ KDTRAV_INLINE PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& r
     }
 #endif
     return cross_split_portable(rays, node, t, active);
+}
+
+// OMNIDIRECTIONAL PACKETS (survey section 4.7). Reshetov ("Omnidirectional ray tracing
+// traversal algorithm for kd-trees", 2006) and Tsakok, Bishop and Kaufman ("Fast
+// traversal of kd-trees for incoherent packets", 2008) walk packets of rays of any
+// direction without splitting them: a ray's near child is the side of the plane its
+// origin lies on, and a ray moving away from the plane (a negative distance, which Tsakok
+// et al. map to +inf) needs that side only. Here every lane's decision is still
+// cross_split's (cross_split_lanes, unchanged): a lane needs a child exactly when its
+// interval there is not empty, with the same floats. What the origin classification
+// says falls out of it: a lane moving away from the plane has t_hi < 0 <= t0, so its
+// interval on the side its direction enters first is empty and it needs only its
+// origin's side, wherever the packet goes first (the +inf mapping); a lane that needs
+// both children enters first the one on its origin's side (cross_split's near child,
+// t >= 0). Within 2^-126 of the plane (t_hi >= t0 although t < 0, or an origin in the
+// plane) cross_split visits both children, the one away from the origin first, where the
+// pure +inf mapping would drop a cell recursive-direction visits.
+//
+// The packet enters first the child that most of its lanes needing both children enter
+// first (their origins' side); omni_step says which lanes go with it:
+// - every lane that needs only one child goes to it (the order is no matter to it);
+// - a lane needing both whose own near child is the packet's first enters it now and the
+//   second from the pushed entry, as in the octant walk;
+// - a *reversed* lane, needing both with the second child as its own near child, waits:
+//   it is in the pushed entry of the second child, with its whole interval at the node;
+//   when that entry is popped (walk_packet, defer_sibling) its parent is classified again
+//   for the reversed lanes (the same floats, the same bits), they enter the second child
+//   with their near interval and the first child is pushed for them with their far one.
+// So every lane sees its children in its own single-ray order, hands the intersector the
+// same primitives in the same order and ends with the same hit, closest or any; its
+// events (inner nodes, leaves, tests) are the single-ray ones. The pop test against the
+// best hit passes for a reversed lane's near child: it starts at the lane's t0, and the
+// lane was idle since (see above for far-only lanes). Stack bound: every pending entry
+// is a child of an ancestor of the current node, at most one per ancestor (a reversed
+// lane's first child is pushed when its sibling is popped), so tree.depth entries, as
+// in the octant walk. Step bound: each lane enters its single-ray nodes; the packet
+// enters a node once per disjoint set of lanes, so at most Lanes times.
+
+// The children an omnidirectional packet enters at an inner node, in its order.
+template <std::uint32_t Lanes>
+struct OmniStep {
+    std::uint32_t first, second;  // the children, in the order the packet takes them
+    LaneMask enter;               // lanes that enter `first` now
+    LaneMask later;               // lanes that need `second`, the reversed ones among them
+    LaneMask reversed;            // lanes of `later` that need `first` after it
+    LaneIntervals<Lanes> first_t;
+    LaneIntervals<Lanes> second_t;  // a reversed lane's: its interval at the node
+};
+
+// negative: the lanes whose direction has the sign bit on the node's axis, i.e. whose
+// near child (cross_split's) is the right one.
+template <std::uint32_t Lanes>
+KDTRAV_INLINE OmniStep<Lanes> omni_step(const PacketRays<Lanes>& rays, LaneMask negative, const Node& node,
+                                        std::uint32_t index, const LaneIntervals<Lanes>& t, LaneMask active) {
+    const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+    const LaneMask both = c.near & c.far;
+    const bool right_first = std::popcount(both & negative) > std::popcount(both & ~negative);
+    const LaneMask near_first = right_first ? negative : ~negative;  // lanes whose near child is `first`
+    OmniStep<Lanes> s;
+    s.first = right_first ? node.right_child() : index + 1;
+    s.second = right_first ? index + 1 : node.right_child();
+    s.reversed = both & ~near_first;
+    s.enter = ((c.near & near_first) | (c.far & ~near_first)) & ~s.reversed;
+    s.later = (c.far & near_first) | (c.near & ~near_first);
+    const std::int32_t* const neg = rays.negative[node.axis()];
+    const std::int32_t flip = right_first ? 1 : 0;
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        const bool n = neg[i] == flip;  // `first` is this lane's near child
+        s.first_t.t0[i] = n ? t.t0[i] : c.far_t0[i];
+        s.first_t.t1[i] = n ? c.near_t1[i] : t.t1[i];
+        s.second_t.t0[i] = n ? c.far_t0[i] : t.t0[i];
+        s.second_t.t1[i] = n ? t.t1[i] : c.near_t1[i];
+    }
+    for_each_lane(s.reversed, [&](std::uint32_t i) { s.second_t.t1[i] = t.t1[i]; });
+    return s;
 }
 
 // ENTRY-POINT SEARCH (Reshetov, Soupikov and Hurley, "Multi-Level Ray Tracing Algorithm",
@@ -307,22 +398,53 @@ KDTRAV_INLINE std::uint32_t entry_node(const TreeView& tree, const PacketRays<La
     }
 }
 
-// The walk of one octant group. lanes[i] is the QueryContext of lane i (query_context.hpp),
+// A popped omnidirectional entry e with reversed lanes among the lanes m that take it:
+// their parent's classification again, from the same intervals (so the same bits), gives
+// them their near interval in e's node (t) and their far one in its sibling, which is
+// pushed for them.
+template <std::uint32_t Lanes, class Entry, class Push>
+KDTRAV_INLINE void defer_sibling(const TreeView& tree, const PacketRays<Lanes>& rays, const Entry& e, LaneMask m,
+                                 LaneIntervals<Lanes>& t, Push&& push) {
+    const LaneMask reversed = e.deferral.reversed & m;
+    const std::uint32_t parent = e.deferral.parent;
+    const Node node = tree.nodes[parent];
+    const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, e.t, reversed);
+    Entry sibling{e.node == parent + 1 ? node.right_child() : parent + 1, reversed, {}, {parent, 0}};
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        sibling.t.t0[i] = c.far_t0[i];
+        sibling.t.t1[i] = e.t.t1[i];
+    }
+    for_each_lane(reversed, [&](std::uint32_t i) { t.t1[i] = c.near_t1[i]; });
+    push(sibling);
+}
+
+// The walk of one group of lanes: an octant group (all lanes' direction signs equal), or,
+// omnidirectional, every lane. lanes[i] is the QueryContext of lane i (query_context.hpp),
 // `active` the lanes of the group whose root interval is not empty; the walk returns once
 // no lane of `needed` has work left (every lane, or the one lane a single-ray query asks
-// about), with each lane's best hit in its context. With EntrySearch the walk starts at
+// about), with each lane's best hit in its context. With entry search the walk starts at
 // entry_node's node instead of the root. The packet-level events go to the observer of
-// the lowest lane of `needed`.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch, class Context>
+// the lowest lane of `needed`. `negative` is the octant group's direction signs (unused
+// by the omnidirectional walk, whose lanes have their own).
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
 void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* const* lanes,
                  LaneIntervals<Lanes> t, LaneMask active, LaneMask needed) {
-    using Entry = PacketEntry<Lanes>;
+    using Entry = PacketEntry<Lanes, Walk>;
+    constexpr bool omni = Walk == PacketWalk::omnidirectional;
     FixedStack<Entry, StackCapacity> stack;
     NullObserver no_events;  // stack depths are reported per lane below
     LaneMask live = active;  // lanes not yet finished (any-hit found, budget spent)
     auto& packet = lanes[std::countr_zero(needed)]->observer;
+    const auto push = [&](const Entry& e) {
+        prefetch(tree.nodes.data() + e.node);
+        stack.push(e, no_events);
+        for_each_lane(e.lanes, [&](std::uint32_t i) { lanes[i]->observer.stack_depth(stack.size()); });
+    };
+    LaneMask lane_negative[3] = {};  // omnidirectional: the lanes with the sign bit, per axis
+    if constexpr (omni)
+        for (int a = 0; a < 3; ++a) lane_negative[a] = lane_bits(rays.negative[a]);
     std::uint32_t index = 0;
-    if constexpr (EntrySearch)
+    if constexpr (Walk == PacketWalk::entry_search)
         index = entry_node(tree, rays, t, active, negative, [&](std::uint32_t skipped) {
             for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(skipped); });
             packet.packet_inner_node(skipped, active, true);
@@ -332,28 +454,40 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
         while (!node.is_leaf()) {
             for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(index); });
             packet.packet_inner_node(index, active, false);
-            const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
-            const std::uint32_t left = index + 1, right = node.right_child();
-            const bool neg = negative[node.axis()];
-            const std::uint32_t near_child = neg ? right : left, far_child = neg ? left : right;
-            if (c.near == 0) {
-                index = far_child;
-                for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
-                active = c.far;
-            } else {
-                if (c.far != 0) {
-                    prefetch(tree.nodes.data() + far_child);
-                    Entry e{far_child, c.far, {}};
-                    for (std::uint32_t i = 0; i < Lanes; ++i) {
-                        e.t.t0[i] = c.far_t0[i];
-                        e.t.t1[i] = t.t1[i];
-                    }
-                    stack.push(e, no_events);
-                    for_each_lane(e.lanes, [&](std::uint32_t i) { lanes[i]->observer.stack_depth(stack.size()); });
+            if constexpr (omni) {
+                const OmniStep<Lanes> s = omni_step(rays, lane_negative[node.axis()], node, index, t, active);
+                if (s.enter == 0) {  // then no lane needs both children (omni_step's majority)
+                    index = s.second;
+                    t = s.second_t;
+                    active = s.later;
+                } else {
+                    if (s.later != 0) push(Entry{s.second, s.later, s.second_t, {index, s.reversed}});
+                    index = s.first;
+                    t = s.first_t;
+                    active = s.enter;
                 }
-                index = near_child;
-                for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
-                active = c.near;
+            } else {
+                const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+                const std::uint32_t left = index + 1, right = node.right_child();
+                const bool neg = negative[node.axis()];
+                const std::uint32_t near_child = neg ? right : left, far_child = neg ? left : right;
+                if (c.near == 0) {
+                    index = far_child;
+                    for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
+                    active = c.far;
+                } else {
+                    if (c.far != 0) {
+                        Entry e{far_child, c.far, {}, {}};
+                        for (std::uint32_t i = 0; i < Lanes; ++i) {
+                            e.t.t0[i] = c.far_t0[i];
+                            e.t.t1[i] = t.t1[i];
+                        }
+                        push(e);
+                    }
+                    index = near_child;
+                    for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
+                    active = c.near;
+                }
             }
             node = tree.nodes[index];
         }
@@ -375,6 +509,8 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
                 index = e.node;
                 t = e.t;
                 active = m;
+                if constexpr (omni)
+                    if ((e.deferral.reversed & m) != 0) defer_sibling(tree, rays, e, m, t, push);
                 break;
             }
         }
@@ -409,11 +545,11 @@ private:
           contexts{make_query<Q>(tree, rays[I], intersector, observers[I])...} {}
 };
 
-// Walks one octant group of a packet. A group of at most four lanes of a wider packet (the
-// common case for incoherent rays, which fall into up to eight octants) is gathered into a
-// four-lane walk, so that its classification costs four lanes instead of all of them; each
+// Walks one group of a packet (an octant group, or every lane of an omnidirectional one). A
+// group of at most four lanes of a wider packet (the common case for incoherent rays, which
+// fall into up to eight octants) is gathered into a four-lane walk, so that its classification costs four lanes instead of all of them; each
 // lane's arithmetic is the same at any width, so its answer and its events are too.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch, class Context>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
 void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
                 const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
     if constexpr (Lanes > 4) {
@@ -428,6 +564,7 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                     narrow.org[a][k] = rays.org[a][i];
                     narrow.inv_dir[a][k] = rays.inv_dir[a][i];
                     narrow.divisor[a][k] = rays.divisor[a][i];
+                    narrow.negative[a][k] = rays.negative[a][i];
                 }
                 t.t0[k] = root.t0[i];
                 t.t1[k] = root.t1[i];
@@ -436,22 +573,22 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                 narrow_needed |= ((needed >> i) & 1u) << k;
                 ++k;
             });
-            walk_packet<4, StackCapacity, EntrySearch>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
+            walk_packet<4, StackCapacity, Walk>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
             return;
         }
     }
     Context* map[Lanes];
     for (std::uint32_t i = 0; i < Lanes; ++i) map[i] = contexts + i;
-    walk_packet<Lanes, StackCapacity, EntrySearch>(tree, rays, negative, map, root, group, needed);
+    walk_packet<Lanes, StackCapacity, Walk>(tree, rays, negative, map, root, group, needed);
 }
 
 // Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
-// lane's root interval, then one walk per octant group that holds a wanted lane. Lane i
-// reports its events to *lane_observers[i] (none when null); hits[i] is its answer for
-// every lane of `wanted` (other lanes keep a miss or a partial answer). EntrySearch: each
-// walk starts at its octant group's entry node.
-template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, bool EntrySearch = false, class Intersector,
-          class Observer>
+// lane's root interval, then one walk per octant group that holds a wanted lane, or one
+// walk of every lane (omnidirectional). Lane i reports its events to *lane_observers[i]
+// (none when null); hits[i] is its answer for every lane of `wanted` (other lanes keep a
+// miss or a partial answer). Entry search: each walk starts at its octant group's entry
+// node.
+template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Intersector, class Observer>
 void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
                  Observer* const (&lane_observers)[Lanes], LaneMask wanted, std::span<Hit, Lanes> hits) {
     PacketQuery<Q, Lanes, Intersector, Observer> query(tree, rays, intersector, lane_observers);
@@ -465,7 +602,7 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
         const TInterval r = root_interval(tree, pre, rays[i]);
         root.t0[i] = r.lo;
         root.t1[i] = r.hi;
-        octants[i] = octant(pre);
+        octants[i] = Walk == PacketWalk::omnidirectional ? 0u : octant(pre);  // omnidirectional: one group
         if (r.lo <= r.hi) pending |= LaneMask{1} << i;
     }
     while ((pending & wanted) != 0) {
@@ -475,7 +612,7 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
             if (octants[i] == octants[first]) group |= LaneMask{1} << i;
         });
         const bool negative[3] = {(octants[first] & 1u) != 0, (octants[first] & 2u) != 0, (octants[first] & 4u) != 0};
-        walk_group<Lanes, StackCapacity, EntrySearch>(tree, soa, root, negative, query.contexts, group, group & wanted);
+        walk_group<Lanes, StackCapacity, Walk>(tree, soa, root, negative, query.contexts, group, group & wanted);
         pending &= ~group;
     }
     for (std::uint32_t i = 0; i < Lanes; ++i) hits[i] = query.contexts[i].best;

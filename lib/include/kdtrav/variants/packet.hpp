@@ -17,8 +17,15 @@
 // lane's answer and events stay exactly recursive-direction's (detail/packet_traversal.hpp,
 // entry_node). Coherent packets (a pinhole camera's tiles) gain; others start at the root.
 //
-// Memory per packet: tree.depth stack entries of 12 + 8 * Lanes bytes (node, lane masks,
-// two intervals per lane). Step bound: the lane's own nodes, at most nodes.size().
+// packet-omni-4, packet-omni-8, packet-omni-16: omnidirectional packets (survey section
+// 4.7, Reshetov 2006, Tsakok et al. 2008): every lane walks together, whatever its
+// direction, with no split by octant; each lane visits its children in its own
+// single-ray order, so its answer and events are still recursive-direction's
+// (detail/packet_traversal.hpp, omni_step). Meant for incoherent rays.
+//
+// Memory per packet: tree.depth stack entries of 8 + 8 * Lanes bytes (node, lane mask,
+// two intervals per lane; omnidirectional: 8 more, the parent and the reversed lanes).
+// Step bound: the lane's own nodes, at most nodes.size().
 #pragma once
 #include "kdtrav/detail/numbered_name.hpp"
 #include "kdtrav/detail/packet_companions.hpp"
@@ -27,14 +34,17 @@
 
 namespace kdtrav {
 
-template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth, bool EntrySearch = false>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth,
+          detail::PacketWalk Walk = detail::PacketWalk::octant_groups>
 struct PacketT : detail::StackPreparation<StackCapacity> {
     static_assert(Lanes >= 2 && Lanes <= 32, "a packet has 2 to 32 lanes (one bit each in a LaneMask)");
     using typename detail::StackPreparation<StackCapacity>::Data;
 
     static constexpr std::uint32_t lanes = Lanes;
-    static constexpr const char* name = EntrySearch ? detail::NumberedName<"packet-entry", Lanes, 0>::value
-                                                    : detail::NumberedName<"packet", Lanes, 0>::value;
+    static constexpr const char* name =
+        Walk == detail::PacketWalk::entry_search      ? detail::NumberedName<"packet-entry", Lanes, 0>::value
+        : Walk == detail::PacketWalk::omnidirectional ? detail::NumberedName<"packet-omni", Lanes, 0>::value
+                                                      : detail::NumberedName<"packet", Lanes, 0>::value;
 
     // Every lane of the packet; lane i reports its events to `observer`, all to the same one.
     template <Query Q, class Intersector, class Observer>
@@ -42,8 +52,8 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
                              Observer& observer, std::span<Hit, Lanes> hits) {
         Observer* observers[Lanes];
         for (auto& o : observers) o = &observer;
-        detail::trace_lanes<Q, Lanes, StackCapacity, EntrySearch>(d.tree, rays, intersector, observers,
-                                                                  detail::kAllLanes<Lanes>, hits);
+        detail::trace_lanes<Q, Lanes, StackCapacity, Walk>(d.tree, rays, intersector, observers,
+                                                           detail::kAllLanes<Lanes>, hits);
     }
 
     // One ray, as a lane of a packet of companions; only its lane reports events.
@@ -53,9 +63,9 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
         Observer* observers[Lanes] = {};
         observers[packet.lane] = &observer;
         Hit hits[Lanes];
-        detail::trace_lanes<Q, Lanes, StackCapacity, EntrySearch>(
-            d.tree, std::span<const Ray, Lanes>(packet.rays), intersector, observers,
-            detail::LaneMask{1} << packet.lane, std::span<Hit, Lanes>(hits));
+        detail::trace_lanes<Q, Lanes, StackCapacity, Walk>(d.tree, std::span<const Ray, Lanes>(packet.rays),
+                                                           intersector, observers, detail::LaneMask{1} << packet.lane,
+                                                           std::span<Hit, Lanes>(hits));
         return hits[packet.lane];
     }
 };
@@ -63,8 +73,11 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
 using Packet4 = PacketT<4>;
 using Packet8 = PacketT<8>;
 using Packet16 = PacketT<16>;
-using EntryPacket4 = PacketT<4, kMaxTreeDepth, true>;
-using EntryPacket8 = PacketT<8, kMaxTreeDepth, true>;
-using EntryPacket16 = PacketT<16, kMaxTreeDepth, true>;
+using EntryPacket4 = PacketT<4, kMaxTreeDepth, detail::PacketWalk::entry_search>;
+using EntryPacket8 = PacketT<8, kMaxTreeDepth, detail::PacketWalk::entry_search>;
+using EntryPacket16 = PacketT<16, kMaxTreeDepth, detail::PacketWalk::entry_search>;
+using OmniPacket4 = PacketT<4, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
+using OmniPacket8 = PacketT<8, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
+using OmniPacket16 = PacketT<16, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
 
 }  // namespace kdtrav
