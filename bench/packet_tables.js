@@ -34,18 +34,20 @@ const table = (head, rows) => {
 };
 const kdtravWho = (w) => (w === 1 ? "recursive-direction" : `packet-${w}`);
 const entryWho = (w) => `packet-entry-${w}`;
+const omniWho = (w) => `packet-omni-${w}`;
+const singleBest = ["recursive-direction", "stream-8"];  // kdtrav's fastest single-ray variants
 const embreeWho = (w) => (w === 1 ? "embree" : `embree-${w}`);
 const speed = (b, who, q) => b.traversal.find((t) => t.who === who && t.query === q)?.cpu_mrays_per_second;
 const run = (b, who, q) => b.traversal.find((t) => t.who === who && t.query === q);
 // The fastest of `whos` (names), as {who, v}.
 const fastest = (b, whos, q) =>
     whos.map((who) => ({ who, v: speed(b, who, q) })).filter((e) => e.v).sort((a, c) => c.v - a.v)[0];
-const kdtravAll = [1, ...widths].map(kdtravWho).concat(widths.map(entryWho));
+const kdtravAll = [1, ...widths].map(kdtravWho).concat(widths.map(entryWho), widths.map(omniWho), ["stream-8"]);
 const embreePackets = widths.map(embreeWho);
 const pct = (part, whole) => (whole > 0 ? f((100 * part) / whole, 1) + "%" : "-");
 
 const csv = ["scene,rays,query,who,width,cpu_mrays_per_second"];
-const speedRows = [], ratioRows = [], agreeRows = [], entryRows = [];
+const speedRows = [], ratioRows = [], agreeRows = [], entryRows = [], omniRows = [];
 let first = null;
 for (const s of scenes)
     for (const r of raySets) {
@@ -66,7 +68,8 @@ for (const s of scenes)
             ratioRows.push([...label, ...widths.map((w) => x(speed(b, kdtravWho(w), q) / rd)),
                 ...widths.map((w) => x(speed(b, kdtravWho(w), q) / speed(b, embreeWho(w), q))),
                 kb && eb ? `${x(kb.v / eb.v)} (${kb.who} / ${eb.who})` : "-"]);
-            const diff = [...widths.map(kdtravWho), ...widths.map(entryWho)].map((who) => run(b, who, q)?.agreement?.differ);
+            const diff = [...widths.map(kdtravWho), ...widths.map(entryWho), ...widths.map(omniWho)].map(
+                (who) => run(b, who, q)?.agreement?.differ);
             agreeRows.push([...label, ...diff.map((d) => (d === undefined ? "-" : d === 0 ? "identical" : `${d} differ`))]);
             // Entry-point search: packet-entry-N against packet-N and Embree's N, and the
             // inner nodes it skips (per_packet, from the untimed pass).
@@ -78,6 +81,16 @@ for (const s of scenes)
             entryRows.push([...label, ...widths.map((w) => x(speed(b, entryWho(w), q) / speed(b, kdtravWho(w), q))),
                 ...widths.map((w) => x(speed(b, entryWho(w), q) / speed(b, embreeWho(w), q))),
                 ...widths.flatMap(skipped)]);
+            // Omnidirectional packets (timed on random rays): against packet-N of the same N
+            // and against the faster of kdtrav's best single-ray variants.
+            if (widths.some((w) => speed(b, omniWho(w), q))) {
+                const sb = fastest(b, singleBest, q), ob = fastest(b, widths.map(omniWho), q);
+                omniRows.push([...label, ...singleBest.map((who) => f(speed(b, who, q))),
+                    ...widths.map((w) => f(speed(b, omniWho(w), q))),
+                    ...widths.map((w) => x(speed(b, omniWho(w), q) / speed(b, kdtravWho(w), q))),
+                    ...widths.map((w) => x(speed(b, omniWho(w), q) / sb.v)),
+                    ob ? `${x(ob.v / sb.v)} (${ob.who} / ${sb.who}): ${ob.v >= sb.v ? "met" : "not met"}` : "-"]);
+            }
         }
     }
 fs.writeFileSync(csvFile, csv.join("\n") + "\n");
@@ -92,7 +105,7 @@ p();
 table(["scene", "rays", "recursive-direction", "packet-4", "packet-8", "packet-16", "embree 1", "embree 4", "embree 8",
     "embree 16"], speedRows);
 p("Ratios: packet-N / recursive-direction, packet-N / Embree rtcIntersectN of the same N, and kdtrav's best " +
-    "configuration (any of the seven, packet-entry-N included) / Embree's best packet width:");
+    "configuration (any timed, packet-entry-N, packet-omni-N and stream-8 included) / Embree's best packet width:");
 p();
 table(["scene", "rays", "p4 / rd", "p8 / rd", "p16 / rd", "p4 / e4", "p8 / e8", "p16 / e16", "best / Embree best packet"],
     ratioRows);
@@ -103,10 +116,19 @@ p("Entry-point search (packet-entry-N, docs/variants/packets.md): its speed agai
 p();
 table(["scene", "rays", "pe4 / p4", "pe8 / p8", "pe16 / p16", "pe4 / e4", "pe8 / e8", "pe16 / e16", "node % (4)",
     "lane % (4)", "node % (8)", "lane % (8)", "node % (16)", "lane % (16)"], entryRows);
-p("Per-ray hits of packet-N and packet-entry-N against recursive-direction's in the same process (t bits and prim; " +
-    "any-hit: hit or miss):");
+if (omniRows.length) {
+    p("Omnidirectional packets (packet-omni-N, docs/variants/packets.md), timed on random rays: Mrays/s of kdtrav's " +
+        "best single-ray variants and of packet-omni-N; packet-omni-N / packet-N (octant split) of the same N; " +
+        "packet-omni-N / the faster single-ray variant; and the issue's target, the best packet-omni-N at least as " +
+        "fast as the faster single-ray variant:");
+    p();
+    table(["scene", "rays", ...singleBest, ...widths.map(omniWho), ...widths.map((w) => `o${w} / p${w}`),
+        ...widths.map((w) => `o${w} / single best`), "best omni / single best"], omniRows);
+}
+p("Per-ray hits of packet-N, packet-entry-N and packet-omni-N against recursive-direction's in the same process " +
+    "(t bits and prim; any-hit: hit or miss; - where not timed):");
 p();
-table(["scene", "rays", "packet-4", "packet-8", "packet-16", "packet-entry-4", "packet-entry-8", "packet-entry-16"],
-    agreeRows);
+table(["scene", "rays", "packet-4", "packet-8", "packet-16", "packet-entry-4", "packet-entry-8", "packet-entry-16",
+    "packet-omni-4", "packet-omni-8", "packet-omni-16"], agreeRows);
 p("![speed per packet size](packets.png)");
 process.stdout.write(lines.join("\n") + "\n");

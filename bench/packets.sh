@@ -5,7 +5,8 @@
 # shadow rays (one per primary hit, to a point light; timed closest-hit and any-hit) and
 # random rays, each set in one `kdtrav bench` process that times recursive-direction,
 # packet-4/8/16, packet-entry-4/8/16 (entry-point search), Embree's rtcIntersect1 and
-# rtcIntersect4/8/16 (rtcOccluded for any-hit)
+# rtcIntersect4/8/16 (rtcOccluded for any-hit), and on random rays also stream-8 and
+# packet-omni-4/8/16 (omnidirectional packets, against kdtrav's best single-ray variants),
 # on the same rays in the same order. Then bench/packet_tables.js makes the tables and a
 # CSV from the JSON, gnuplot (bench/plot_packets.gp) draws docs/packets.png, and the
 # tables replace what lies between the "packets.sh" markers of docs/results.md.
@@ -20,6 +21,8 @@
 #   RANDOM_RAYS random ray count (default 1048576); DRAGON_RANDOM_RAYS for the dragon
 #           (default 524288, as bench/results.sh)
 #   SCENES  which of "dragon bunny default" (default all three)
+#   SETS    which of "primary shadow random" (default all three); the tables stage reads
+#           every JSON in OUT, so a rerun of some sets keeps the others' rows
 #   PNG     the figure (default <repo>/docs/packets.png); DOC the results file to update
 #           (default <repo>/docs/results.md; DOC= leaves it alone)
 # Needs: bash, node (tables), gnuplot with pngcairo (Debian gnuplot-nox).
@@ -37,6 +40,7 @@ DOC=${DOC-$repo/docs/results.md}
 kdtrav=$BUILD/kdtrav
 mkdir -p "$OUT"
 read -r -a scenes <<<"${SCENES:-dragon bunny default}"
+read -r -a sets <<<"${SETS:-primary shadow random}"
 
 need() {
     command -v "$1" >/dev/null || { echo "packets.sh: $1 not found (needed by this stage): $2" >&2; exit 1; }
@@ -56,6 +60,15 @@ rays_of() {
         random) echo "--rays random --count $([ "$2" = dragon ] && echo "$DRAGON_RANDOM_RAYS" || echo "$RANDOM_RAYS")" ;;
     esac
 }
+# The variants timed besides packet-N and packet-entry-N: the reference, and on random rays
+# (the incoherent case omnidirectional packets are for) kdtrav's best single-ray variants
+# and packet-omni-N.
+variants_of() {
+    case $1 in
+        random) echo "recursive-direction,stream-8,packet-omni-4,packet-omni-8,packet-omni-16" ;;
+        *) echo "recursive-direction" ;;
+    esac
+}
 
 # Runs a command, logging it with the load average before and after to commands.log.
 run() {
@@ -70,9 +83,9 @@ run() {
 stage_bench() {
     [ -x "$kdtrav" ] || { echo "packets.sh: $kdtrav not found (build with -DKDTRAV_TOOLS=ON)" >&2; exit 1; }
     for s in "${scenes[@]}"; do
-        for r in primary shadow random; do
+        for r in "${sets[@]}"; do
             # shellcheck disable=SC2046 # rays_of's words are separate options
-            run "$kdtrav" bench "$(mesh_of "$s")" $(rays_of "$r" "$s") --variant recursive-direction \
+            run "$kdtrav" bench "$(mesh_of "$s")" $(rays_of "$r" "$s") --variant "$(variants_of "$r")" \
                 --packets 4,8,16 --entry --peer embree --repeat "$REPEAT" --json >"$OUT/packets-$s-$r.json" \
                 2>"$OUT/packets-$s-$r.txt"
         done

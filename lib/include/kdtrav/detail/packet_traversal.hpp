@@ -545,14 +545,18 @@ private:
           contexts{make_query<Q>(tree, rays[I], intersector, observers[I])...} {}
 };
 
-// Walks one group of a packet (an octant group, or every lane of an omnidirectional one). A
-// group of at most four lanes of a wider packet (the common case for incoherent rays, which
-// fall into up to eight octants) is gathered into a four-lane walk, so that its classification costs four lanes instead of all of them; each
-// lane's arithmetic is the same at any width, so its answer and its events are too.
+// Walks one group of a packet (an octant group, or every lane of an omnidirectional one). An
+// octant group of at most four lanes of a wider packet (the common case for incoherent
+// rays, which fall into up to eight octants) is gathered into a four-lane walk, so that its
+// classification costs four lanes instead of all of them; each lane's arithmetic is the
+// same at any width, so its answer and its events are too. An omnidirectional group is
+// every lane with a non-empty root interval, which is rarely four or fewer; not compiling
+// the gather for it keeps the wide walk's stack alone on the call chain (the firmware's
+// 16 KiB budget, docs/firmware.md).
 template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
 void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
                 const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
-    if constexpr (Lanes > 4) {
+    if constexpr (Lanes > 4 && Walk != PacketWalk::omnidirectional) {
         if (std::popcount(group) <= 4) {
             PacketRays<4> narrow{};
             LaneIntervals<4> t{{1.0f, 1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 0.0f}};  // unused lanes: empty
