@@ -133,6 +133,7 @@ void TreeContext::check_references(Tally& tally) const {
 // Per-ray memo.
 
 std::string decision_problem(const Triangle& tri, const Ray& ray, bool hit) {
+    if (hit == oracle::line_crosses(ray.org, ray.dir, tri)) return "";
     const std::optional<Rational> crossing = oracle::line_crossing(ray.org, ray.dir, tri);
     if (hit == crossing.has_value()) return "";
     if (crossing && abs(*crossing) > Rational(0x1p126)) return "";

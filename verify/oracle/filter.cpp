@@ -28,14 +28,59 @@ Enclosure around(double x, double ulps, double scale) {
 }
 
 using D3 = std::array<double, 3>;
-D3 diff(Vec3 a, Vec3 b) {
-    return {static_cast<double>(a[0]) - b[0], static_cast<double>(a[1]) - b[1], static_cast<double>(a[2]) - b[2]};
+
+// Whether s = fl(a + b) is exact: Knuth's TwoSum error term is 0 (no overflow: step 1).
+bool sum_is_exact(double a, double b, double s) {
+    const double bb = s - a;
+    return (a - (s - bb)) + (b - bb) == 0.0;
+}
+
+// Whether p = fl(x·y) is exact: fma(x, y, −p) is 0 (no product here underflows: step 1).
+bool product_is_exact(double x, double y, double p) { return std::fma(x, y, -p) == 0.0; }
+
+// a − b in double, and whether every component is exact.
+struct Difference {
+    D3 v;
+    bool exact = true;
+};
+Difference diff(Vec3 a, Vec3 b) {
+    Difference r;
+    for (int i = 0; i < 3; ++i) {
+        r.v[i] = static_cast<double>(a[i]) - b[i];
+        r.exact = r.exact && sum_is_exact(a[i], -static_cast<double>(b[i]), r.v[i]);
+    }
+    return r;
+}
+
+// The sign of z · (x × y) evaluated in double when every product and sum of the evaluation
+// is exact, else nothing. This decides the exact zeros of grid and dyadic geometry (a line
+// through a vertex, in a face plane), where the value is 0 and no error bound can be.
+std::optional<int> exact_evaluation_sign(const D3& x, const D3& y, const D3& z) {
+    bool exact = true;
+    const auto mul = [&](double a, double b) {
+        const double p = a * b;
+        exact = exact && product_is_exact(a, b, p);
+        return p;
+    };
+    const auto add = [&](double a, double b) {
+        const double r = a + b;
+        exact = exact && sum_is_exact(a, b, r);
+        return r;
+    };
+    const double c[3] = {add(mul(x[1], y[2]), -mul(x[2], y[1])), add(mul(x[2], y[0]), -mul(x[0], y[2])),
+                         add(mul(x[0], y[1]), -mul(x[1], y[0]))};
+    const double value = add(add(mul(z[0], c[0]), mul(z[1], c[1])), mul(z[2], c[2]));
+    if (!exact) return std::nullopt;
+    return (value > 0.0) - (value < 0.0);
 }
 
 // The sign of z · (x × y) when |computed - exact| <= ulps·eps·P (P the computed sum of
 // the monomials' magnitudes) decides it. P == 0 means every monomial has a zero factor
 // (no product of float differences underflows double), so the value is exactly 0.
-std::optional<int> triple_sign(const D3& x, const D3& y, const D3& z, double ulps, double scale) {
+// Inside the bound, an evaluation with exact inputs and operations still decides (above).
+std::optional<int> triple_sign(const Difference& dx, const Difference& dy, const Difference& dz, double ulps,
+                               double scale) {
+    const D3 &x = dx.v, &y = dy.v, &z = dz.v;
     const double c[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
     const double value = z[0] * c[0] + z[1] * c[1] + z[2] * c[2];
     const double magnitude = std::abs(z[0]) * (std::abs(x[1] * y[2]) + std::abs(x[2] * y[1])) +
@@ -45,6 +90,7 @@ std::optional<int> triple_sign(const D3& x, const D3& y, const D3& z, double ulp
     const double bound = scale * ulps * kEps * magnitude;
     if (value > bound) return 1;
     if (value < -bound) return -1;
+    if (dx.exact && dy.exact && dz.exact) return exact_evaluation_sign(x, y, z);
     return std::nullopt;
 }
 
@@ -77,7 +123,7 @@ bool boxes_apart(const Segment& s, const Triangle& tri, double scale) {
 // d exact; a − o and b − o rounded once each: 5 roundings of the evaluation and 2 of the
 // inputs per monomial, 7·eps·(1 + O(eps)) < 8·eps (section 2.1, step 2).
 std::optional<int> edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b, double bound_scale) {
-    const D3 dd = {d[0], d[1], d[2]};
+    const Difference dd = {{d[0], d[1], d[2]}, true};
     return triple_sign(diff(a, o), diff(b, o), dd, 8.0, bound_scale);
 }
 
@@ -108,20 +154,43 @@ std::optional<bool> touches(const Segment& s, const Box& box, double bound_scale
     return std::nullopt;
 }
 
+namespace {
+
+// The three edge sides of a triangle seen from the line o + t·d, as far as the filter knows them.
+struct EdgeSides {
+    bool positive = false, negative = false, undecided = false;
+};
+
+EdgeSides edge_sides(Vec3 o, Vec3 d, const Triangle& tri, double bound_scale) {
+    EdgeSides w;
+    for (const std::optional<int> x :
+         {edge_side(o, d, tri.v1, tri.v2, bound_scale), edge_side(o, d, tri.v2, tri.v0, bound_scale),
+          edge_side(o, d, tri.v0, tri.v1, bound_scale)}) {
+        w.positive |= x && *x > 0;
+        w.negative |= x && *x < 0;
+        w.undecided |= !x;
+    }
+    return w;
+}
+
+}  // namespace
+
 // Two edge sides of certain opposite signs: the line misses the closed triangle, even a
 // degenerate one (section 2.1, step 4).
 std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale) {
     if (boxes_apart(s, tri, bound_scale)) return false;
-    const std::optional<int> w[3] = {edge_side(s.o, s.d, tri.v1, tri.v2, bound_scale),
-                                     edge_side(s.o, s.d, tri.v2, tri.v0, bound_scale),
-                                     edge_side(s.o, s.d, tri.v0, tri.v1, bound_scale)};
-    bool positive = false, negative = false;
-    for (const auto& x : w) {
-        positive |= x && *x > 0;
-        negative |= x && *x < 0;
-    }
-    if (positive && negative) return false;
+    const EdgeSides w = edge_sides(s.o, s.d, tri, bound_scale);
+    if (w.positive && w.negative) return false;
     return std::nullopt;
+}
+
+// oracle::line_crossing's sign rule on certain signs: mixed signs miss, so do three
+// zeros (a line in the plane of the triangle, or a degenerate triangle).
+std::optional<bool> line_crosses(Vec3 o, Vec3 d, const Triangle& tri, double bound_scale) {
+    const EdgeSides w = edge_sides(o, d, tri, bound_scale);
+    if (w.positive && w.negative) return false;
+    if (w.undecided) return std::nullopt;
+    return w.positive != w.negative;
 }
 
 }  // namespace kdtrav::oracle::filter

@@ -35,5 +35,10 @@ std::optional<bool> touches(const Segment& s, const Box& box, double bound_scale
 // signs. Never answers true: a contact is left to CGAL (whose own filter is there).
 std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale = 1.0);
 
+// Whether the line o + t·d crosses the closed triangle transversally (oracle::line_crosses):
+// decided when two edge sides are certainly opposite (false), or when all three are
+// certain (the sign rule of oracle::line_crossing).
+std::optional<bool> line_crosses(Vec3 o, Vec3 d, const Triangle& tri, double bound_scale = 1.0);
+
 }  // namespace filter
 }  // namespace kdtrav::oracle

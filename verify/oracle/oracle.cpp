@@ -313,6 +313,12 @@ std::optional<Rational> line_crossing(Vec3 o, Vec3 d, const Triangle& tri) {
     return num / ((w[0] + w[1] + w[2]) * rd[k]);
 }
 
+bool line_crosses(Vec3 o, Vec3 d, const Triangle& tri, Arithmetic arithmetic) {
+    if (arithmetic == Arithmetic::filtered)
+        if (const std::optional<bool> quick = filter::line_crosses(o, d, tri)) return *quick;
+    return line_crossing(o, d, tri).has_value();
+}
+
 bool line_crosses_cgal(Vec3 o, Vec3 d, const Triangle& tri) {
     const P3 a = point(tri.v0), b = point(tri.v1), c = point(tri.v2);
     if (CGAL::collinear(a, b, c)) return false;

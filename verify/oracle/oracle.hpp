@@ -117,6 +117,9 @@ int edge_side(Vec3 o, Vec3 d, Vec3 a, Vec3 b, Arithmetic arithmetic = Arithmetic
 // the crossing point. Boost rationals.
 std::optional<Rational> line_crossing(Vec3 o, Vec3 d, const Triangle& tri);
 
+// Whether line_crossing has a value, filtered (EX asks it of every triangle tested).
+bool line_crosses(Vec3 o, Vec3 d, const Triangle& tri, Arithmetic arithmetic = Arithmetic::filtered);
+
 // The same question by CGAL, independently: the triangle is not degenerate, the line
 // does not lie in its plane, and CGAL's do_intersect(Line_3, Triangle_3) holds.
 bool line_crosses_cgal(Vec3 o, Vec3 d, const Triangle& tri);

@@ -5,8 +5,8 @@
 // every filtered decision equals the exact one, and a filter decision, when it is made,
 // is the exact answer. Teeth: with the error bounds cut, wrong decisions appear.
 //
-// KDTRAV_FILTER_CASES sets the number of cases per decision kind (five kinds); ctest
-// runs the default, 40,000 (200,000 cases); docs/verification.md reports 200,000 (10^6
+// KDTRAV_FILTER_CASES sets the number of cases per decision kind (six kinds); ctest
+// runs the default, 40,000 (240,000 cases); docs/verification.md reports 200,000 (1.2·10^6
 // cases), run by hand.
 #include <gtest/gtest.h>
 
@@ -250,6 +250,37 @@ void cross_check_segment_triangle(std::size_t n, double bound_scale, Tally& t) {
     }
 }
 
+// EX's question: the line o + t·d through a vertex, an edge midpoint or a point of the
+// triangle's plane (from that plane: lines in it), or exactly through a vertex (lattice
+// o and d, a vertex at o + k·d), against the sign rule in rationals.
+void cross_check_line_triangle(std::size_t n, double bound_scale, Tally& t) {
+    testkit::Rng rng(5);
+    for (std::size_t i = 0; i < n; ++i) {
+        auto v = planted_points(rng);
+        Vec3 o, d;
+        if (rng.chance(25)) {
+            const float s = scale(rng);
+            o = lattice(rng, 12) * s;
+            d = lattice(rng, 8) * s;
+            if (d[0] == 0 && d[1] == 0 && d[2] == 0) d[2] = s;
+            v[rng.below(3)] = o + d * static_cast<float>(rng.between(-6, 6));
+        } else {
+            const Vec3 targets[3] = {v[rng.below(3)], (v[0] + v[1]) * 0.5f, v[3]};
+            const Vec3 target = targets[rng.below(3)];
+            o = rng.chance(30) ? v[3] + (v[3] - target) : random_point(rng) * (std::abs(v[0][0]) + 1.0f);
+            d = rng.chance(70) ? target - o : direction(rng);
+            if (d[0] == 0 && d[1] == 0 && d[2] == 0) d = {1, 0, 0};
+        }
+        const Triangle tri{v[0], v[1], v[2]};
+        const bool exact = line_crossing(o, d, tri).has_value();
+        const std::optional<bool> quick = filter::line_crosses(o, d, tri, bound_scale);
+        const bool agrees = (!quick || *quick == exact) && (bound_scale != 1.0 || line_crosses(o, d, tri) == exact);
+        t.record(quick.has_value(), agrees,
+                 "line o " + describe(o) + " d " + describe(d) + " triangle " + describe(v[0]) + " " + describe(v[1]) +
+                     " " + describe(v[2]) + ": exact " + std::to_string(exact));
+    }
+}
+
 // Each check, and the cut of its bound that the teeth use: the triple products' rounding
 // errors are a sizeable part of their bound, so 1/16 of it decides wrongly; the slab
 // parameters of float inputs round only when a difference spans more than 53 bits, and
@@ -267,7 +298,8 @@ const Kind kChecks[] = {{"orientation", cross_check_orientation, 1.0 / 16},
                         {"edge_side", cross_check_edge_side, 1.0 / 16},
                         {"segment/box", cross_check_segment_box, 0.0},
                         {"SC parameters", cross_check_parameters, -1.0},
-                        {"segment/triangle", cross_check_segment_triangle, 1.0 / 16}};
+                        {"segment/triangle", cross_check_segment_triangle, 1.0 / 16},
+                        {"line/triangle", cross_check_line_triangle, 1.0 / 16}};
 
 TEST(Filter, AgreesWithExactArithmetic) {
     const std::size_t n = cases_per_kind();
