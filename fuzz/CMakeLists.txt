@@ -81,6 +81,13 @@ foreach(harness ${KDTRAV_FUZZ_HARNESSES})
     add_executable(${name} ${harness}.cpp)
     kdtrav_fuzz_link(${name} ${harness})
     target_compile_options(${name} PRIVATE -g -O1 ${_kdtrav_instrument} ${_kdtrav_sanitize})
+    # A harness that judges with verify/ instantiates the judge's templates and the
+    # standard library's in its own translation unit: no coverage features from those
+    # either (harness.ignorelist; the library's code and the harness's stay instrumented).
+    if(NOT harness MATCHES "^(ply|obj|stl|c_api)$")
+      target_compile_options(${name} PRIVATE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/harness.ignorelist
+                                             -Wno-unused-command-line-argument)
+    endif()
     target_link_options(${name} PRIVATE ${_kdtrav_engine} ${_kdtrav_sanitize})
     # New inputs go to the first directory, so the committed corpus stays as it is.
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/smoke/${name})
