@@ -118,6 +118,61 @@ bool boxes_apart(const Segment& s, const Triangle& tri, double scale) {
     return false;
 }
 
+// Interval arithmetic on enclosures: each operation rounds its ends outward by one ulp,
+// which covers round to nearest's half ulp, subnormal results included; a caller rejects
+// non-finite ends (an overflow).
+double below(double x) { return std::nextafter(x, -kInf); }
+double above(double x) { return std::nextafter(x, kInf); }
+Enclosure operator+(Enclosure a, Enclosure b) { return {below(a.lo + b.lo), above(a.hi + b.hi)}; }
+Enclosure operator*(Enclosure a, Enclosure b) {
+    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+    return {below(std::min({p[0], p[1], p[2], p[3]})), above(std::max({p[0], p[1], p[2], p[3]}))};
+}
+Enclosure operator/(Enclosure a, Enclosure b) {  // 0 not in b
+    const double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
+    return {below(std::min({q[0], q[1], q[2], q[3]})), above(std::max({q[0], q[1], q[2], q[3]}))};
+}
+Enclosure point(double x) { return {x, x}; }
+Enclosure difference(float a, float b) {
+    const double r = static_cast<double>(a) - b;
+    return sum_is_exact(a, -static_cast<double>(b), r) ? point(r) : Enclosure{below(r), above(r)};
+}
+
+// d · ((a − o) × (b − o)) enclosed.
+Enclosure edge_side_enclosure(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
+    Enclosure x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = difference(a[i], o[i]);
+        y[i] = difference(b[i], o[i]);
+    }
+    const auto minus = [](Enclosure p, Enclosure q) { return p + Enclosure{-q.hi, -q.lo}; };
+    return point(d[0]) * minus(x[1] * y[2], x[2] * y[1]) + point(d[1]) * minus(x[2] * y[0], x[0] * y[2]) +
+           point(d[2]) * minus(x[0] * y[1], x[1] * y[0]);
+}
+
+// True when the line crosses the triangle transversally at a parameter certainly within
+// [tmin, t_stop]: the edge sides w_i (the scaled barycentrics of vertex i) certainly of
+// one sign with a sum certainly not 0, and t = Σ w_i (v_i[k] − o[k]) / (Σ w_i · d[k])
+// enclosed inside the segment's interval (section 2.1, step 4). That point of the line
+// lies on the segment and in the closed triangle.
+bool crosses_within(const Segment& s, const Triangle& tri) {
+    const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    Enclosure w[3];
+    for (int i = 0; i < 3; ++i) w[i] = edge_side_enclosure(s.o, s.d, v[(i + 1) % 3], v[(i + 2) % 3]);
+    const Enclosure sum = w[0] + w[1] + w[2];
+    const bool positive = w[0].lo >= 0.0 && w[1].lo >= 0.0 && w[2].lo >= 0.0 && sum.lo > 0.0;
+    const bool negative = w[0].hi <= 0.0 && w[1].hi <= 0.0 && w[2].hi <= 0.0 && sum.hi < 0.0;
+    if (!positive && !negative) return false;
+    int k = 0;
+    for (int a = 1; a < 3; ++a)
+        if (std::abs(s.d[a]) > std::abs(s.d[k])) k = a;
+    Enclosure num = point(0.0);
+    for (int i = 0; i < 3; ++i) num = num + w[i] * difference(v[i][k], s.o[k]);
+    const Enclosure t = num / (sum * point(s.d[k]));
+    if (!std::isfinite(t.lo) || !std::isfinite(t.hi)) return false;
+    return t.lo >= s.tmin && (s.unbounded() || t.hi <= s.t_stop);
+}
+
 }  // namespace
 
 // d exact; a − o and b − o rounded once each: 5 roundings of the evaluation and 2 of the
@@ -176,11 +231,13 @@ EdgeSides edge_sides(Vec3 o, Vec3 d, const Triangle& tri, double bound_scale) {
 }  // namespace
 
 // Two edge sides of certain opposite signs: the line misses the closed triangle, even a
-// degenerate one (section 2.1, step 4).
+// degenerate one; a transversal crossing enclosed inside [tmin, t_stop] touches it
+// (section 2.1, step 4).
 std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale) {
     if (boxes_apart(s, tri, bound_scale)) return false;
     const EdgeSides w = edge_sides(s.o, s.d, tri, bound_scale);
     if (w.positive && w.negative) return false;
+    if (crosses_within(s, tri)) return true;
     return std::nullopt;
 }
 

@@ -32,7 +32,9 @@ std::optional<bool> touches(const Segment& s, const Box& box, double bound_scale
 
 // False when the closed segment certainly misses the closed triangle (degenerate ones
 // included): the boxes of the two are apart, or two edge sides have certain opposite
-// signs. Never answers true: a contact is left to CGAL (whose own filter is there).
+// signs. True when the line crosses the triangle transversally at a parameter that an
+// interval evaluation puts inside [tmin, t_stop]. Other contacts (through an edge or a
+// vertex, coplanar, at an end of the segment) are left to CGAL.
 std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale = 1.0);
 
 // Whether the line o + t·d crosses the closed triangle transversally (oracle::line_crosses):
