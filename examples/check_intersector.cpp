@@ -19,7 +19,7 @@ kdtrav::Hit newest_first(std::span<const kdtrav::Triangle> triangles, const kdtr
     kdtrav::Hit best;
     best.t = ray.tmax;
     if (!kdtrav::is_well_formed(ray)) return best;
-    const auto test = kdtrav::TriangleIntersector(triangles).for_ray(ray);
+    auto test = kdtrav::TriangleIntersector(triangles).for_ray(ray);
     for (std::uint32_t prim = static_cast<std::uint32_t>(triangles.size()); prim-- > 0;) {
         kdtrav::Hit h;
         h.t = best.t;

@@ -370,7 +370,7 @@ inline std::size_t make_rays(const TreeView& tree, std::span<Ray> out) {
 inline Hit reference_hit(std::span<const Triangle> tris, const Ray& ray) {
     Hit best = kdtrav::detail::initial_hit(ray);
     if (!kdtrav::is_well_formed(ray)) return best;
-    const auto test = kdtrav::TriangleIntersector(tris).for_ray(ray);
+    auto test = kdtrav::TriangleIntersector(tris).for_ray(ray);
     for (std::uint32_t prim = 0; prim < tris.size(); ++prim) test(prim, ray.tmin, best);
     return best;
 }

@@ -140,6 +140,31 @@ TEST(Api, UserIntersectorGetsTheTracedRay) {
     EXPECT_EQ(std::memcmp(&seen, &ray, sizeof(Ray)), 0);
 }
 
+// The per-ray test skips a primitive it has just tested (leaf_intersector.hpp) and
+// nothing else: every new primitive is tested, primitive 0 included, whatever the order.
+TEST(Api, TriangleIntersectorSkipsOnlyRepeats) {
+    constexpr std::uint32_t n = TriangleIntersector<std::span<const Triangle>>::kRecentTests + 2;
+    std::vector<Triangle> stack;  // triangle i crosses the z axis at z = i + 1
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const float z = static_cast<float>(i + 1);
+        stack.push_back({{-1, -1, z}, {1, -1, z}, {0, 1, z}});
+    }
+    const Ray ray{{0, 0, 0}, {0, 0, 1}, 0.0f, 100.0f};
+    auto first = TriangleIntersector(std::span<const Triangle>(stack)).for_ray(ray);
+    Hit best = detail::initial_hit(ray);
+    ASSERT_TRUE(first(0, ray.tmin, best));
+    EXPECT_EQ(best.prim, 0u);
+    EXPECT_FALSE(first(0, ray.tmin, best));  // the repeat
+    EXPECT_EQ(best.prim, 0u);
+    auto far_to_near = TriangleIntersector(std::span<const Triangle>(stack)).for_ray(ray);
+    best = detail::initial_hit(ray);
+    for (std::uint32_t i = n; i-- > 0;) {
+        EXPECT_TRUE(far_to_near(i, ray.tmin, best)) << "primitive " << i;
+        EXPECT_EQ(best.prim, i);
+        EXPECT_EQ(best.t, static_cast<float>(i + 1));
+    }
+}
+
 // An owning container is read through the soup's view, never copied into the
 // intersector (or into every per-ray test).
 static_assert(!TriangleMesh<std::vector<Triangle>>);

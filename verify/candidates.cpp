@@ -140,7 +140,7 @@ Hit CandidateSet::closest(const Ray& ray) const {
     if (!candidates(ray, list)) return testkit::brute_force(triangles_, ray);
     Hit best;
     best.t = ray.tmax;
-    const auto test = TriangleIntersector(triangles_).for_ray(ray);
+    auto test = TriangleIntersector(triangles_).for_ray(ray);
     for (const std::uint32_t prim : list) test(prim, ray.tmin, best);
     return best;
 }

@@ -19,7 +19,7 @@ Hit miss(const Ray& ray) {
 Hit brute_force(std::span<const Triangle> triangles, const Ray& ray, Query query) {
     Hit best = miss(ray);
     if (!is_well_formed(ray)) return best;
-    const auto test = TriangleIntersector(triangles).for_ray(ray);
+    auto test = TriangleIntersector(triangles).for_ray(ray);
     for (std::uint32_t prim = 0; prim < triangles.size(); ++prim) {
         test(prim, ray.tmin, best);
         if (query == Query::any_hit && best.found()) break;
