@@ -9,6 +9,7 @@
 #include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "kdtrav/detail/edge_side.hpp"
@@ -148,7 +149,17 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
     int zeros = 0, total = 0;
     for (const auto& scale : kScales)
         for (int i = 0; i < 4000; ++i) {
-            const EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
+            EdgeCase c = edge_case(r, scale[0], scale[1], i % 2 == 1);
+            if (i % 8 == 3) {
+                // An axis ray whose along-axis differences are inexact or huge: only the
+                // components E uses must be exact (component_used).
+                const int axis = r.integer(0, 2);
+                c.d = {0.0f, 0.0f, 0.0f};
+                c.d.e[axis] = r.integer(0, 1) ? 1.0f : -1.0f;
+                c.o.e[axis] = r.value(60, 127);
+            } else if (i % 8 == 5) {
+                c.d.e[r.integer(0, 2)] = 0.0f;  // one zero component: every component is used
+            }
             if (!finite(c.b)) continue;
             const Q e = exact_E(c.o, c.d, c.a, c.b);
             const detail::ExactSide s = detail::exact_side(c.o, c.d, c.a, c.b);
@@ -168,31 +179,38 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
 
 // The float evaluation with checked error-free steps: whenever it says exact, its value
 // is E; on grid inputs (small integers and halves, the axis-aligned hazards) it almost
-// always is, and on random floats of 24 bits almost never. Sparse mantissas catch a
-// product check that drops a term of Dekker's error.
+// always is, and on random floats of 24 bits almost never. Dense mantissas catch a
+// product check that lets a 25-bit product through.
 TEST(EdgeSide, FloatExactSideIsExactWhenItSaysSo) {
     Random r(8);
     int grid = 0, grid_exact = 0, random_exact = 0;
     for (int i = 0; i < 60000; ++i) {
-        const bool on_grid = i % 3 == 0, sparse = i % 3 == 1;
+        const bool on_grid = i % 4 == 0, sparse = i % 4 == 1, dense = i % 4 == 2;
         const auto vec = [&] {
-            // Sparse mantissas (2^e·(1 + 2^-k)): products whose only inexact part is the
-            // product of the split's low halves.
+            // Sparse mantissas (2^e·(1 + 2^-k)) and dense ones (2^e·(2^k − 1), k ones):
+            // products of m and n significant bits near m + n = 24, exact or one bit too
+            // long, probe the bound of the significant-bits rule.
             const auto s = [&] {
-                const float m = 1.0f + std::ldexp(1.0f, -r.integer(12, 23));
+                const float m = dense ? static_cast<float>((1 << r.integer(8, 16)) - 1)
+                                      : 1.0f + std::ldexp(1.0f, -r.integer(12, 23));
                 return std::ldexp(r.integer(0, 1) ? m : -m, r.integer(-3, 3));
             };
-            if (sparse) return Vec3{s(), s(), s()};
+            if (sparse || dense) return Vec3{s(), s(), s()};
             if (!on_grid) return r.vec(-10, 10);
             const auto c = [&] { return static_cast<float>(r.integer(-64, 64)) * 0.5f; };
             return Vec3{c(), c(), c()};
         };
-        const Vec3 o = vec(), d = vec(), a = vec(), b = vec();
+        // Dense cases: A = a, B = b and d along an axis, so that E is one 2x2 minor and a
+        // product check that passes 25 bits gives a wrong "exact" value.
+        Vec3 o, d;
+        if (dense) d.e[r.integer(0, 2)] = r.integer(0, 1) ? 1.0f : -1.0f;
+        if (!dense) o = vec(), d = vec();
+        const Vec3 a = vec(), b = vec();
         const Vec3 A = a - o, B = b - o;
         const detail::FloatExactSide f = detail::float_exact_side(d, A, B);
         grid += on_grid;
         grid_exact += on_grid && f.exact;
-        random_exact += !on_grid && !sparse && f.exact;
+        random_exact += !on_grid && !sparse && !dense && f.exact;
         if (f.exact) {
             ASSERT_EQ(q(f.value), exact_E(o, d, a, b)) << "case " << i;
         }
@@ -239,6 +257,68 @@ TEST(EdgeSide, ZeroCertificateIsSound) {
         detail::certainly_zero({1.0f, 0.0f, 0.25f}, Vec3{1, 0, 2} - Vec3{-5, 0, 1}, Vec3{3, 0, -1} - Vec3{-5, 0, 1}));
     EXPECT_TRUE(detail::certainly_zero({0.0f, -1.0f, -0.0f}, Vec3{2, 0, 3} - Vec3{2, 2.5f, 3},
                                        Vec3{3, 0, 3} - Vec3{2, 2.5f, 3}));
+}
+
+// The vertex certificate is sound: whenever on_line holds, v − o is exactly parallel to
+// d (so both edges at v have E = 0 exactly). It holds on rays aimed at grid vertices and
+// on axis rays from origins far enough to absorb the vertex's along-axis coordinate;
+// rays aimed at rounded points of random lines (whose rounded products can agree where
+// the exact ones do not) and aims one ulp off probe its exactness checks.
+TEST(EdgeSide, VertexCertificateIsSound) {
+    Random r(11);
+    int aimed = 0, aimed_certified = 0, far_axis = 0, far_axis_certified = 0, random_certified = 0;
+    const auto half = [&] { return static_cast<float>(r.integer(-64, 64)) * 0.5f; };
+    for (int i = 0; i < 80000; ++i) {
+        const int kind = i % 4;
+        Vec3 o, d, v;
+        if (kind <= 1) {  // a grid ray through o + k·d, or an ulp beside it
+            o = {half(), half(), half()};
+            d = {half(), half(), half()};
+            if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) d.e[0] = 1.0f;
+            const float k = static_cast<float>(r.integer(1, 8));
+            for (int a = 0; a < 3; ++a) v.e[a] = o[a] + k * d[a];
+            if (kind == 1) {
+                const int a = r.integer(0, 2);
+                v.e[a] = std::nextafter(v[a], std::numeric_limits<float>::infinity());
+            }
+            aimed += kind == 0;
+        } else if (kind == 2) {  // a random line, aimed at a rounded point of it
+            o = r.vec(-10, 10);
+            d = r.vec(-10, 10);
+            if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) d.e[0] = 1.0f;
+            const float k = r.value(-4, 4);
+            for (int a = 0; a < 3; ++a) v.e[a] = o[a] + k * d[a];
+        } else {  // along an axis from 2^60..2^120 away, or an ulp beside the vertex
+            const int axis = r.integer(0, 2);
+            d = {0.0f, 0.0f, 0.0f};
+            d.e[axis] = r.integer(0, 1) ? 1.0f : -1.0f;
+            v = {half(), half(), half()};
+            o = v;
+            o.e[axis] = std::ldexp(-d[axis], r.integer(60, 120));
+            const bool beside = r.integer(0, 1) == 1;
+            if (beside) o.e[(axis + 1) % 3] = std::nextafter(o[(axis + 1) % 3], 100.0f);
+            far_axis += !beside;
+        }
+        if (!finite(v)) continue;
+        const bool on = detail::on_line(d, v, o);
+        if (on) {
+            Q A[3];
+            for (int a = 0; a < 3; ++a) A[a] = q(v[a]) - q(o[a]);
+            for (int a = 0; a < 3; ++a) {
+                const int b = (a + 1) % 3;
+                ASSERT_EQ(A[a] * q(d[b]), A[b] * q(d[a])) << "case " << i << " (kind " << kind << ")";
+            }
+            const Vec3 w = r.vec(-10, 10);
+            ASSERT_EQ(exact_E(o, d, v, w), 0) << "case " << i;
+        }
+        aimed_certified += kind == 0 && on;
+        far_axis_certified += kind == 3 && on;
+        random_certified += kind == 2 && on;
+    }
+    std::printf("on_line: %d of %d grid aims, %d of %d far axis rays, %d random aims certified\n", aimed_certified,
+                aimed, far_axis_certified, far_axis, random_certified);
+    EXPECT_GT(aimed_certified, aimed * 9 / 10);
+    EXPECT_EQ(far_axis_certified, far_axis);
 }
 
 // Soundness: whenever the filter is certain, its sign is the exact sign of E. The test

@@ -24,6 +24,9 @@ constexpr bool is_finite(float x) {
     return x == x && x != std::numeric_limits<float>::infinity() && x != -std::numeric_limits<float>::infinity();
 }
 
-constexpr float abs(float x) { return x < 0.0f ? -x : x; }
+// |x|, clearing the sign bit (abs(-0) = +0): one instruction (vabs.f32 on a Cortex-M4F,
+// andps on x86-64), where a compare and a conditional negation cost four on the M4F. The
+// filters call it a dozen times per triangle test.
+constexpr float abs(float x) { return __builtin_fabsf(x); }
 
 }  // namespace kdtrav

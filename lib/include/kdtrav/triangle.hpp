@@ -67,7 +67,7 @@ struct ProvenEdgeFilter {
 
 namespace detail {
 
-constexpr bool opposite(const FilteredSide& a, const FilteredSide& b) {
+KDTRAV_INLINE constexpr bool opposite(const FilteredSide& a, const FilteredSide& b) {
     return a.certain && b.certain && ((a.value > 0.0f) != (b.value > 0.0f));
 }
 
@@ -110,27 +110,51 @@ KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, co
                   static_cast<float>(x.w * inv_det), tmin, tmax, false);
 }
 
-// t, u, v from exact_side's double estimates of the three edge values E_i (all of one
-// sign or zero, not all zero): t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz), with no
-// cancellation in Σ E_i. For the crossings whose sheared values cannot be trusted.
-KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, const Vec3 (&v)[3], float tmin,
-                                                float tmax) {
-    const double org_k = static_cast<double>(p.org[p.kz]);
-    double num = 0.0, det = 0.0, w[3] = {};
-    for (int i = 0; i < 3; ++i) {
-        w[i] = exact_side(p.org, p.dir, v[i == 0 ? 2 : i - 1], v[i == 2 ? 0 : i + 1]).estimate;
-        num += w[i] * (static_cast<double>(v[i][p.kz]) - org_k);
-        det += w[i];
+// An edge on the exact path: its sign and, once known, a double estimate of its exact
+// value E (relative error a few 2^-53; exactly 0 when the value is 0).
+struct EdgeValue {
+    int sign = 0;
+    double estimate = 0.0;
+    bool estimated = false;
+};
+
+// t, u, v of a crossing from its three edge values E_i (all of one sign or zero, not all
+// zero; E_i is the scaled barycentric of v[i]).
+//   - Two of them zero: the ray passes through the vertex of the third, whose parameter
+//     is t = (v_j − o)_kz / d_kz, computed in double (the difference of two floats, one
+//     division, each rounded once to 53 bits), barycentrics exactly 0 and 1. Rays aimed
+//     at vertices are common in tests and scans of axis-aligned scenes; this spares them
+//     the third edge's estimate and most of the software double on a Cortex-M4F.
+//   - Otherwise t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz), with no cancellation in Σ E_i, from
+//     the estimates (the certain edges get theirs from exact_side here).
+KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, const Vec3 (&v)[3], EdgeValue (&e)[3],
+                                                float tmin, float tmax, bool exact_path) {
+    const int zeros = (e[0].sign == 0) + (e[1].sign == 0) + (e[2].sign == 0);
+    const double org_k = static_cast<double>(p.org[p.kz]), dir_k = static_cast<double>(p.dir[p.kz]);
+    if (zeros == 2) {
+        const int j = e[0].sign != 0 ? 0 : (e[1].sign != 0 ? 1 : 2);
+        const double t = (static_cast<double>(v[j][p.kz]) - org_k) / dir_k;
+        return hit_at(static_cast<float>(t), j == 1 ? 1.0f : 0.0f, j == 2 ? 1.0f : 0.0f, tmin, tmax, exact_path);
     }
-    return hit_at(static_cast<float>(num / (det * static_cast<double>(p.dir[p.kz]))), static_cast<float>(w[1] / det),
-                  static_cast<float>(w[2] / det), tmin, tmax, true);
+    double num = 0.0, det = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        if (!e[i].estimated) {
+            e[i].estimate = exact_side(p.org, p.dir, v[i == 0 ? 2 : i - 1], v[i == 2 ? 0 : i + 1]).estimate;
+            exact_path = true;
+        }
+        num += e[i].estimate * (static_cast<double>(v[i][p.kz]) - org_k);
+        det += e[i].estimate;
+    }
+    const double inv_det = 1.0 / det;
+    return hit_at(static_cast<float>(num * inv_det / dir_k), static_cast<float>(e[1].estimate * inv_det),
+                  static_cast<float>(e[2].estimate * inv_det), tmin, tmax, exact_path);
 }
 
 // Some edge is uncertain after the float filter. Its sign comes from the zero
 // certificate (float, exact) or else from exact_side; the certain edges keep theirs. A
-// crossing takes t, u, v from exact estimates: the sheared values of an uncertain edge
-// may have either sign, and with subnormal or far coordinates their t is not to be
-// trusted. Out of line and cold: rays within the filter's bound of an edge.
+// crossing takes t, u, v from exact estimates (estimated_hit): the sheared values of an
+// uncertain edge may have either sign, and with subnormal or far coordinates their t is
+// not to be trusted. Out of line and cold: rays within the filter's bound of an edge.
 KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed& p, const Triangle& tri,
                                                       const FilteredSide (&side)[3], float tmin, float tmax) {
     // The three values sum to d · ((v1 − v0) × (v2 − v0)) = d · n: when the zero certificate
@@ -138,23 +162,33 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
     // cannot all be of one sign unless all are zero: a miss either way.
     if (certainly_zero(p.dir, tri.v1 - tri.v0, tri.v2 - tri.v0)) return {};
     const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    EdgeValue e[3];
     int positive = 0, negative = 0;
     bool exact = false;
+    int on_ray[3] = {-1, -1, -1};  // on_line() of each vertex, once asked
+    const auto vertex_on_ray = [&](int k) {
+        if (on_ray[k] < 0) on_ray[k] = on_line(p.dir, v[k], p.org) ? 1 : 0;
+        return on_ray[k] == 1;
+    };
     for (int i = 0; i < 3; ++i) {
         // Edge i is (v[i + 2], v[i + 1]) mod 3, the one opposite v[i].
-        const Vec3& first = v[i == 0 ? 2 : i - 1];
-        const Vec3& second = v[i == 2 ? 0 : i + 1];
-        int sign = side[i].value > 0.0f ? 1 : -1;
-        if (!side[i].certain) {
-            if (certainly_zero(p.dir, first - p.org, second - p.org)) continue;
+        const int f = i == 0 ? 2 : i - 1, g = i == 2 ? 0 : i + 1;
+        const Vec3& first = v[f];
+        const Vec3& second = v[g];
+        if (side[i].certain) {
+            e[i].sign = side[i].value > 0.0f ? 1 : -1;
+        } else if (certainly_zero(p.dir, first - p.org, second - p.org) || vertex_on_ray(f) || vertex_on_ray(g)) {
+            e[i].estimated = true;
+        } else {
             exact = true;
-            sign = exact_side(p.org, p.dir, first, second).sign;
+            const ExactSide s = exact_side(p.org, p.dir, first, second);
+            e[i] = {s.sign, s.estimate, true};
         }
-        positive += sign > 0;
-        negative += sign < 0;
+        positive += e[i].sign > 0;
+        negative += e[i].sign < 0;
     }
     if ((positive > 0 && negative > 0) || positive + negative == 0) return {false, 0, 0, 0, exact};
-    return estimated_hit(p, v, tmin, tmax);
+    return estimated_hit(p, v, e, tmin, tmax, exact);
 }
 
 }  // namespace detail
@@ -165,8 +199,9 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
 template <class Filter = ProvenEdgeFilter>
 KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, const Triangle& tri, float tmin,
                                               float tmax) {
-    const auto shear = [&p](const Vec3& v) { return detail::shear(v, p.org, p.kx, p.ky, p.kz, p.sx, p.sy); };
-    const detail::ShearedVertex a = shear(tri.v0), b = shear(tri.v1), c = shear(tri.v2);
+    const detail::ShearedVertex a = detail::shear(tri.v0, p.org, p.kx, p.ky, p.kz, p.sx, p.sy),
+                                b = detail::shear(tri.v1, p.org, p.kx, p.ky, p.kz, p.sx, p.sy),
+                                c = detail::shear(tri.v2, p.org, p.kx, p.ky, p.kz, p.sx, p.sy);
     // The scaled barycentrics of a, b, c: U(c, b), U(a, c), U(b, a). Most misses show a
     // certain sign of each opposite to another, after two edges.
     const detail::FilteredSide su = detail::filtered_side<Filter>(c, b);

@@ -12,6 +12,8 @@
 // a small multiple of the rounding of an edge, or magnitudes beyond 2^60), and it is kept
 // out of line, so that its code and stack stay out of the hot loop.
 #pragma once
+#include <bit>
+#include <cstdint>
 #include <limits>
 
 #include "kdtrav/detail/expansion.hpp"
@@ -115,40 +117,34 @@ KDTRAV_INLINE constexpr bool certainly_zero(const Vec3& d, const Vec3& A, const 
 
 // Whether fl(x − y) is the exact difference: the error term of Knuth's two-sum in float
 // is zero (an overflow gives inf − inf = NaN there, which is not zero).
-constexpr bool difference_is_exact(float x, float y) {
+KDTRAV_INLINE constexpr bool difference_is_exact(float x, float y) {
     const float s = x - y;
     const float y_virtual = x - s;
     const float x_virtual = s + y_virtual;
     return (x - x_virtual) + (y_virtual - y) == 0.0f;
 }
 
-// E in float when every operation of its evaluation is exact, which error-free
-// transformations check: Knuth's two-sum for the sums, Dekker's two-product with
-// Veltkamp's split (4097 = 2^12 + 1) for the products, each exact when its error term is
-// zero. Inside the window (every nonzero |A_i|, |B_i|, |d_i| in [2^-20, 2^40]) every
-// intermediate is a multiple of 2^-129 and below 2^121, so the error terms are
-// representable and nothing overflows: the check is itself exact. Grid and dyadic
-// geometry (rays aimed at the vertices and edges of axis-aligned meshes, the cases that
-// put E at exactly zero) evaluates exactly, so its signs, zero included, cost about 200
-// float operations, where the double filter and the expansions would run in software
-// double on a Cortex-M4F.
-struct FloatSplit {
-    float hi, lo;
-};
-
-constexpr FloatSplit split(float a) {
-    const float c = 4097.0f * a;
-    const float hi = c - (c - a);
-    return {hi, a - hi};
+// E in float when every operation of its evaluation is exact, which is checked as it
+// goes: a product of two normal floats (or with a zero) is exact when the significant bits
+// of the two significands add up to at most 24 (the product of an m-bit and an n-bit odd
+// integer has at most m + n bits), and a sum by the error term of Knuth's two-sum.
+// Inside the window (every nonzero |A_i|, |B_i|, |d_i| in [2^-20, 2^40]) the products
+// A_y·B_z are normal, an exact difference of two of them is zero or at least 2^-63 (a
+// multiple of their ulps), and nothing overflows, so every factor checked is normal or
+// zero and the checks are themselves exact. Grid and dyadic geometry (rays aimed at the
+// vertices and edges of axis-aligned meshes, the cases that put E at exactly zero)
+// evaluates exactly, so its signs, zero included, cost a few dozen float and integer
+// operations, where the double filter and the expansions would run in software double on
+// a Cortex-M4F. (A product with m + n = 25 that still fits is sent on to the double
+// filter: the check is sufficient, not necessary.)
+// (0 for a zero, whose products are exact whatever the other factor.)
+KDTRAV_INLINE constexpr int significant_bits(float x) {
+    if (x == 0.0f) return 0;
+    const std::uint32_t significand = (std::bit_cast<std::uint32_t>(x) & 0x7FFFFFu) | 0x800000u;
+    return 24 - std::countr_zero(significand);
 }
 
-constexpr bool product_is_exact(float a, float b) {
-    const float p = a * b;
-    const FloatSplit x = split(a), y = split(b);
-    return ((x.hi * y.hi - p) + x.hi * y.lo + x.lo * y.hi) + x.lo * y.lo == 0.0f;
-}
-
-constexpr bool in_exact_window(float x) {
+KDTRAV_INLINE constexpr bool in_exact_window(float x) {
     const float m = abs(x);
     return m == 0.0f || (m >= 0x1p-20f && m <= 0x1p40f);
 }
@@ -158,20 +154,63 @@ struct FloatExactSide {
     float value = 0.0f;
 };
 
+// Component i of A and B enters E only through the terms of the two other axes, so it
+// matters only when one of their direction components is nonzero: along an axis ray
+// (two zero components) the along-axis differences may be anything, inexact or huge.
+KDTRAV_INLINE constexpr bool component_used(const Vec3& d, int i) {
+    return d[i == 2 ? 0 : i + 1] != 0.0f || d[i == 0 ? 2 : i - 1] != 0.0f;
+}
+
 constexpr FloatExactSide float_exact_side(const Vec3& d, const Vec3& A, const Vec3& B) {
-    for (int i = 0; i < 3; ++i)
-        if (!in_exact_window(d[i]) || !in_exact_window(A[i]) || !in_exact_window(B[i])) return {};
+    int bits_a[3] = {}, bits_b[3] = {};
+    for (int i = 0; i < 3; ++i) {
+        if (!in_exact_window(d[i])) return {};
+        if (!component_used(d, i)) continue;
+        if (!in_exact_window(A[i]) || !in_exact_window(B[i])) return {};
+        bits_a[i] = significant_bits(A[i]);
+        bits_b[i] = significant_bits(B[i]);
+    }
     float value = 0.0f;
-    bool exact = true;
     for (int x = 0; x < 3; ++x) {
+        if (d[x] == 0.0f) continue;  // an exactly zero term
         const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
+        if (bits_a[y] + bits_b[z] > 24 || bits_a[z] + bits_b[y] > 24) return {};
         const float p = A[y] * B[z], q = A[z] * B[y];
-        const float c = p - q, r = d[x] * c;
-        exact = exact && product_is_exact(A[y], B[z]) && product_is_exact(A[z], B[y]) && difference_is_exact(p, q) &&
-                product_is_exact(d[x], c) && difference_is_exact(value, -r);
+        if (!difference_is_exact(p, q)) return {};
+        const float c = p - q;
+        if (significant_bits(d[x]) + significant_bits(c) > 24) return {};
+        const float r = d[x] * c;
+        if (!difference_is_exact(value, -r)) return {};
         value = value + r;
     }
-    return {exact, value};
+    return {true, value};
+}
+
+// Whether the vertex v lies exactly on the ray's line: A = fl(v − o) is exact and
+// A × d = 0, so E(v, b) = d · (A × B) = 0 for every b and both edges at v have the exact
+// value 0. Each component A_y·d_z − A_z·d_y is checked as an equality of two products that
+// significant_bits shows exact (inside the window, as above). Rays aimed exactly at a
+// vertex (scans and tests of meshes whose vertices and sensor lie on a grid) would
+// otherwise take float_exact_side for each of the two edges, about seven times as long.
+// Sufficient, not necessary: false means "not shown".
+KDTRAV_INLINE constexpr bool on_line(const Vec3& d, const Vec3& v, const Vec3& o) {
+    int bits_a[3] = {}, bits_d[3] = {};
+    Vec3 A{0.0f, 0.0f, 0.0f};  // an unused component meets only zero direction components: as if 0
+    for (int i = 0; i < 3; ++i) {
+        if (!in_exact_window(d[i])) return false;
+        bits_d[i] = significant_bits(d[i]);
+        if (!component_used(d, i)) continue;
+        if (!difference_is_exact(v[i], o[i])) return false;
+        A[i] = v[i] - o[i];
+        if (!in_exact_window(A[i])) return false;
+        bits_a[i] = significant_bits(A[i]);
+    }
+    for (int y = 0; y < 3; ++y) {
+        const int z = y == 2 ? 0 : y + 1;
+        if (bits_a[y] + bits_d[z] > 24 || bits_a[z] + bits_d[y] > 24) return false;
+        if (A[y] * d[z] != A[z] * d[y]) return false;
+    }
+    return true;
 }
 
 // The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
@@ -179,9 +218,11 @@ constexpr FloatExactSide float_exact_side(const Vec3& d, const Vec3& A, const Ve
 // exact in double (48 bits), and two_product by the third gives an exact pair, so a sum
 // of such terms is an expansion whose exact value is E. Magnitudes stay in
 // [2^-447, 2^384], where every step is exact.
-//   - When the six differences a − o, b − o are exact in float (the common case), E is
-//     Σ_x d_x·(A_y·B_z − A_z·B_y) directly: in float when that is exact
-//     (float_exact_side), else by the double filter, else in 12 doubles.
+//   - When the differences a − o, b − o are exact in float (the common case; only the
+//     components E uses count, component_used), E is Σ_x d_x·(A_y·B_z − A_z·B_y) directly:
+//     in float when that is exact (float_exact_side), else by the double filter, else in
+//     12 doubles. A ray along an axis from a far origin (its along-axis differences
+//     absorb the vertices) stays on this path.
 //   - Otherwise E = Σ_x d_x·(a×b + b×o + o×a)_x, which needs no difference: 36 doubles.
 struct ExactSide {
     int sign = 0;
@@ -228,6 +269,7 @@ struct DoubleVec {
 constexpr ExactSide double_filter(const Vec3& d, const DoubleVec& A, const DoubleVec& B, double factor) {
     double value = 0.0, permanent = 0.0;
     for (int x = 0; x < 3; ++x) {
+        if (d[x] == 0.0f) continue;  // an exactly zero term (its A, B components may be unused)
         const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
         const double p = A.e[y] * B.e[z];
         const double q = A.e[z] * B.e[y];
@@ -247,12 +289,13 @@ constexpr DoubleVec to_double(const Vec3& v) {
 }
 
 // v − o in double, and whether every component is exact (two-sum's error is zero).
-constexpr bool double_difference(const Vec3& v, const Vec3& o, DoubleVec& out) {
+// (Only the components E uses need to be exact.)
+constexpr bool double_difference(const Vec3& d, const Vec3& v, const Vec3& o, DoubleVec& out) {
     bool exact = true;
     for (int i = 0; i < 3; ++i) {
         const ExactPair s = two_sum(static_cast<double>(v[i]), -static_cast<double>(o[i]));
         out.e[i] = s.hi;
-        exact = exact && s.lo == 0.0;
+        exact = exact && (s.lo == 0.0 || !component_used(d, i));
     }
     return exact;
 }
@@ -260,7 +303,8 @@ constexpr bool double_difference(const Vec3& v, const Vec3& o, DoubleVec& out) {
 KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
     bool exact_differences = true;
     for (int i = 0; i < 3; ++i)
-        exact_differences = exact_differences && difference_is_exact(a[i], o[i]) && difference_is_exact(b[i], o[i]);
+        exact_differences = exact_differences && (!component_used(d, i) ||
+                                                  (difference_is_exact(a[i], o[i]) && difference_is_exact(b[i], o[i])));
     if (exact_differences) {
         const Vec3 A = a - o, B = b - o;
         if (const FloatExactSide f = float_exact_side(d, A, B); f.exact)
@@ -273,7 +317,7 @@ KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const V
         });
     }
     DoubleVec A{}, B{};
-    if (double_difference(a, o, A) && double_difference(b, o, B))
+    if (double_difference(d, a, o, A) && double_difference(d, b, o, B))
         if (const ExactSide s = double_filter(d, A, B, kDoubleFilterFactor5); s.sign != 2) return s;
     return expand<36>(d, [&](Expansion<36>& e, int x, int y, int z) {
         add_triple_product(e, a[y], b[z], d[x]);
