@@ -55,7 +55,7 @@ struct TrianglePrecomputed {
 struct TriangleHit {
     bool hit = false;
     float t = 0.0f, u = 0.0f, v = 0.0f;
-    bool exact_path = false;  // the exact fallback ran, hit or miss (for instrumentation)
+    bool exact_path = false;  // exact_side ran, hit or miss (for instrumentation; not the certificates alone)
 };
 
 // The filter's bound constants (detail/edge_side.hpp), as a type so that tests and the
