@@ -13,7 +13,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -22,7 +21,6 @@
 
 #include "kdtrav/kdtrav.hpp"
 #include "kdtrav/variants/leafblock_direction.hpp"
-#include "mesh.hpp"   // support::load_mesh
 #include "scene.hpp"  // support::PreparedVariant
 #include "testkit/describe.hpp"
 #include "testkit/rays.hpp"
@@ -38,6 +36,7 @@ namespace {
 using namespace kdtrav::detail;
 using support::PreparedVariant;
 using testkit::describe;
+using testkit::same_bits;
 using testkit::same_hit;
 using testkit::VisitLog;
 
@@ -85,7 +84,6 @@ Indexed indexed(std::span<const Triangle> soup) {
     return m;
 }
 
-bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
 bool same_triangle(const Triangle& a, const Triangle& b) {
     for (int axis = 0; axis < 3; ++axis)
         if (!same_bits(a.v0[axis], b.v0[axis]) || !same_bits(a.v1[axis], b.v1[axis]) ||
@@ -383,16 +381,13 @@ TEST(LeafblockDirection, LikeRecursiveDirectionOnHandTrees) {
 }
 
 TEST(LeafblockDirection, LikeRecursiveDirectionOnMeshes) {
-    const char* dir = std::getenv("KDTRAV_TEST_MESHES");
-    if (!dir) GTEST_SKIP() << "KDTRAV_TEST_MESHES is not set";
-    for (const char* file : {"bunny.obj", "dragon_res2.ply"}) {
-        const support::MeshLoadResult m = support::load_mesh(std::string(dir) + "/" + file);
-        ASSERT_TRUE(m.ok) << m.error.message;
-        const testkit::TestTree t = testkit::build_test_tree(m.mesh.triangles);
-        ASSERT_TRUE(t.ok()) << file;
+    if (!testkit::have_test_meshes()) GTEST_SKIP() << "KDTRAV_TEST_MESHES is not set";
+    for (const testkit::MeshTree& m : testkit::test_mesh_trees()) {
+        ASSERT_EQ(m.error, "");
+        const testkit::TestTree& t = m.built;
         std::vector<Ray> rays = test_rays(7, t.tree(), t.triangles, 4000);
         for (const Ray& r : testkit::uniform_rays(t.tree().bounds, 4000, 8)) rays.push_back(r);
-        expect_like_recursive_direction(file, t.tree(), t.triangles, rays);
+        expect_like_recursive_direction(m.name, t.tree(), t.triangles, rays);
     }
 }
 

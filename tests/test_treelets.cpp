@@ -23,10 +23,10 @@
 
 #include "kdtrav/kdtrav.hpp"
 #include "kdtrav/variants/treelet_direction.hpp"
-#include "mesh.hpp"   // support::load_mesh
 #include "scene.hpp"  // support::PreparedVariant
 #include "testkit/describe.hpp"
 #include "testkit/rays.hpp"
+#include "testkit/reference.hpp"  // testkit::same_hit
 #include "testkit/rng.hpp"
 #include "testkit/scenes.hpp"
 #include "testkit/trees.hpp"
@@ -38,6 +38,7 @@ namespace {
 using namespace kdtrav::detail;
 using support::PreparedVariant;
 using testkit::describe;
+using testkit::same_hit;
 using testkit::VisitLog;
 
 // ---------------------------------------------------------------------------------
@@ -196,12 +197,6 @@ std::vector<Ray> test_rays(std::uint32_t seed, const TreeView& tree, std::span<c
     return rays;
 }
 
-bool same_hit(const Hit& a, const Hit& b) {
-    return std::bit_cast<std::uint32_t>(a.t) == std::bit_cast<std::uint32_t>(b.t) &&
-           std::bit_cast<std::uint32_t>(a.u) == std::bit_cast<std::uint32_t>(b.u) &&
-           std::bit_cast<std::uint32_t>(a.v) == std::bit_cast<std::uint32_t>(b.v) && a.prim == b.prim;
-}
-
 // Every answer, every node entered (by canonical index) and every leaf interval equal
 // recursive-direction's, with and without hits pruning the walk.
 void expect_like_recursive_direction(const std::string& name, const TreeView& tree, std::span<const Triangle> triangles,
@@ -342,16 +337,13 @@ TEST(TreeletDirection, LikeRecursiveDirectionOnHandTrees) {
 }
 
 TEST(TreeletDirection, LikeRecursiveDirectionOnMeshes) {
-    const char* dir = std::getenv("KDTRAV_TEST_MESHES");
-    if (!dir) GTEST_SKIP() << "KDTRAV_TEST_MESHES is not set";
-    for (const char* file : {"bunny.obj", "dragon_res2.ply"}) {
-        const support::MeshLoadResult m = support::load_mesh(std::string(dir) + "/" + file);
-        ASSERT_TRUE(m.ok) << m.error.message;
-        const testkit::TestTree t = testkit::build_test_tree(m.mesh.triangles);
-        ASSERT_TRUE(t.ok()) << file;
+    if (!testkit::have_test_meshes()) GTEST_SKIP() << "KDTRAV_TEST_MESHES is not set";
+    for (const testkit::MeshTree& m : testkit::test_mesh_trees()) {
+        ASSERT_EQ(m.error, "");
+        const testkit::TestTree& t = m.built;
         std::vector<Ray> rays = test_rays(7, t.tree(), t.triangles, 6000);
         for (const Ray& r : testkit::uniform_rays(t.tree().bounds, 4000, 8)) rays.push_back(r);
-        expect_like_recursive_direction(file, t.tree(), t.triangles, rays);
+        expect_like_recursive_direction(m.name, t.tree(), t.triangles, rays);
     }
 }
 

@@ -2,9 +2,10 @@
 #include "testkit/trees.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
-#include "mesh.hpp"  // support::bounds_of
+#include "mesh.hpp"  // support::bounds_of, support::load_mesh
 
 namespace kdtrav::testkit {
 
@@ -91,6 +92,26 @@ HandTree make_hand_tree(std::vector<Triangle> triangles, const Box& bounds, std:
         throw std::invalid_argument("make_hand_tree: nodes left over after the tree is complete");
     t.view = {t.nodes, t.references, bounds, measure_depth(t.nodes), static_cast<std::uint32_t>(t.triangles.size())};
     return t;
+}
+
+bool have_test_meshes() { return std::getenv("KDTRAV_TEST_MESHES") != nullptr; }
+
+std::vector<MeshTree> test_mesh_trees() {
+    std::vector<MeshTree> meshes;
+    const char* dir = std::getenv("KDTRAV_TEST_MESHES");
+    if (!dir) return meshes;
+    for (const char* file : {"bunny.obj", "dragon_res2.ply"}) {
+        MeshTree m{file, "", {}};
+        support::MeshLoadResult loaded = support::load_mesh(std::string(dir) + "/" + file);
+        if (!loaded.ok) {
+            m.error = loaded.error.message;
+        } else {
+            m.built = build_test_tree(std::move(loaded.mesh.triangles));
+            if (!m.built.ok()) m.error = std::string(file) + ": the build failed";
+        }
+        meshes.push_back(std::move(m));
+    }
+    return meshes;
 }
 
 }  // namespace kdtrav::testkit

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "kdtrav/build.hpp"
@@ -33,6 +34,16 @@ struct TestTree {
 
 // Builds into an arena of exactly required_bytes().
 TestTree build_test_tree(std::vector<Triangle> triangles, const BuildConfig& config = {});
+
+// The meshes of the tests' mesh cases (bunny.obj, dragon_res2.ply), read from the
+// directory $KDTRAV_TEST_MESHES and built; none when it is not set. A mesh that cannot
+// be read or built keeps its error (what, where) and an empty tree.
+struct MeshTree {
+    std::string name, error;
+    TestTree built;
+};
+bool have_test_meshes();
+std::vector<MeshTree> test_mesh_trees();
 
 // A node of a structurally valid tree with its closed cell (the parent's cell
 // intersected with the child's closed half-space, as every traversal sees it, so a

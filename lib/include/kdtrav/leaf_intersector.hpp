@@ -65,7 +65,7 @@ public:
         TrianglePrecomputed pre_;
         float tmin_;                          // the ray's: the segments the recent tests saw start there
         std::uint32_t recent_[kRecentTests];  // kNoHit: empty (never an id: that takes 2^32 triangles)
-        std::uint32_t next_ = 0;              // the slot the next new primitive takes
+        std::uint32_t next_ = 0;              // the slot the next primitive not in the ring takes
     };
 
     constexpr Test for_ray(const Ray& ray) const { return Test(mesh_, ray); }
