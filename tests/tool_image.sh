@@ -59,7 +59,9 @@ corrupt)
   ;;
 commands)
   "$kdtrav" export "$mesh" --method binned -o binned.kdt >/dev/null
-  nodes_of() { "$kdtrav" info "$1" --json 2>/dev/null | grep -m1 '"nodes"' | tr -dc '0-9'; }
+  # awk reads to the end: grep -m1 would close the pipe early, and with pipefail the
+  # tool's SIGPIPE then fails the assignment (a race that failed this test now and then)
+  nodes_of() { "$kdtrav" info "$1" --json 2>/dev/null | awk '/"nodes"/ && !seen { seen = 1; gsub(/[^0-9]/, ""); print }'; }
   image_nodes=$(nodes_of binned.kdt) mesh_nodes=$(nodes_of "$mesh")
   [[ -n $image_nodes && $image_nodes != "$mesh_nodes" ]] ||
     { echo "FAIL: the binned image should have a node count of its own ($image_nodes vs $mesh_nodes)"; exit 1; }
