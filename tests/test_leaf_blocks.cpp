@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // Leaf blocks (detail/leaf_blocks.hpp) and leafblock-direction
 // (variants/leafblock_direction.hpp): the layout (every reference's triangle bit for bit in
-// its lane, zero lanes after the last, the bytes at every alignment, the refusals), the
-// SSE2 lanes against the scalar formulas they share (shear, filtered sides with ties,
-// the miss rule), and the traversal's answers, node visits, leaf intervals and test counts
+// its lane, zero lanes and blocks after the last, the bytes at every alignment, the
+// refusals), and the traversal's answers, node visits, leaf intervals and test counts
 // bit-identical to recursive-direction's, with the blocks laid out and gathered, over a
 // soup and an indexed mesh. The registry gives the variant every property, the
-// exhaustive check and the fuzzers besides (prepared from the tree alone: gathered).
+// exhaustive check and the fuzzers besides (prepared from the tree alone: gathered). The
+// lanes of every instruction set against the scalar formulas (shear, filtered sides with
+// ties, the miss rule) are tests/test_leaf_lanes_isa.cpp's.
 //
 // The meshes (bunny, dragon_res2) are read from $KDTRAV_TEST_MESHES when it is set
 // (scripts/fetch_meshes.sh puts them there); those cases are skipped otherwise.
@@ -92,10 +93,12 @@ bool same_triangle(const Triangle& a, const Triangle& b) {
     return true;
 }
 
-// Every reference's triangle in its lane, zero lanes after the last.
+// Every reference's triangle in its lane, zero lanes after the last, and the
+// kMaxBlockGroup - 1 zero blocks after those that a wide group may read.
 std::string check_blocks(const TreeView& tree, std::span<const Triangle> soup, const LeafBlocks& blocks) {
     const std::size_t refs = tree.references.size();
-    if (blocks.blocks.size() != (refs + 3) / 4) return "block count " + std::to_string(blocks.blocks.size());
+    if (blocks.blocks.size() != (refs + 3) / 4 + kMaxBlockGroup - 1)
+        return "block count " + std::to_string(blocks.blocks.size());
     for (const TriangleBlock& b : blocks.blocks)
         if (reinterpret_cast<std::uintptr_t>(&b) % 16 != 0) return "a block off its 16-byte alignment";
     for (std::size_t k = 0; k < 4 * blocks.blocks.size(); ++k) {
@@ -144,7 +147,7 @@ TEST(LeafBlocks, BytesAtEveryAlignment) {
     ASSERT_TRUE(t.ok());
     const TreeView& tree = t.tree();
     const std::size_t need = LeafblockDirection::block_bytes(tree);
-    EXPECT_EQ(need, 144 * ((tree.references.size() + 3) / 4) + 15);
+    EXPECT_EQ(need, 144 * ((tree.references.size() + 3) / 4 + kMaxBlockGroup - 1) + 15);
     EXPECT_EQ(LeafblockDirection::aux_bytes(tree), 0u) << "prepared from the tree alone it needs no memory";
     std::vector<std::byte> memory(need + 64);
     const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(memory.data());
@@ -188,108 +191,6 @@ TEST(LeafBlocks, RefusesWhatItCannotRead) {
     EXPECT_EQ(LeafblockDirection::prepare(t.tree(), m.view(), aux, data), Status::invalid_triangle);
     EXPECT_TRUE(data.blocks.empty());
 }
-
-// ---------------------------------------------------------------------------------
-// The SSE2 lanes against the scalar formulas.
-
-#if defined(KDTRAV_LANES_SSE2)
-using sse2::Float4;
-
-float lane(const Float4& f, int i) {
-    alignas(16) float out[4];
-    _mm_store_ps(out, f.v);
-    return out[i];
-}
-bool certain_lane(const sse2::Mask4& m, int i) { return (sse2::bits(m) >> i) & 1u; }
-
-Float4 lanes_of(const float (&v)[4]) { return Float4(_mm_loadu_ps(v)); }
-
-ShearedLanes<Float4> lanes_of(const ShearedVertex (&v)[4]) {
-    const auto row = [&](auto member) {
-        const float f[4] = {v[0].*member, v[1].*member, v[2].*member, v[3].*member};
-        return lanes_of(f);
-    };
-    return {row(&ShearedVertex::x), row(&ShearedVertex::y), row(&ShearedVertex::z), row(&ShearedVertex::size),
-            row(&ShearedVertex::scale)};
-}
-
-// The filtered side, lane by lane, equals the scalar one: the value's bits and the
-// certain flag, also where |value| equals the bound exactly (a tie is not certain).
-TEST(LeafBlockLanes, FilteredSideEqualsTheScalarOne) {
-    testkit::Rng rng(77);
-    const auto any = [&] {
-        const float m = rng.uniform(-1.0f, 1.0f);
-        switch (rng.below(4)) {
-            case 0: return m;
-            case 1: return m * 0x1p-120f;
-            case 2: return 0.0f;
-            default: return m * 0x1p30f;
-        }
-    };
-    int ties = 0, certain = 0, total = 0;
-    for (int round = 0; round < 20000; ++round) {
-        ShearedVertex a[4], b[4];
-        for (int i = 0; i < 4; ++i) {
-            a[i] = {any(), any(), any(), std::abs(any()), std::abs(any())};
-            b[i] = {any(), any(), any(), std::abs(any()), std::abs(any())};
-        }
-        // Lane 3: a tie. With zero scales the bound is kShearAbsolute, and x_a·y_b is it.
-        a[3] = {1.0f, 0.0f, 0.0f, 1.0f, 0.0f};
-        b[3] = {0.0f, round % 2 ? kShearAbsolute : -kShearAbsolute, 0.0f, 1.0f, 0.0f};
-        const FilteredLanes<Float4> f = filtered_side<ProvenEdgeFilter>(lanes_of(a), lanes_of(b));
-        for (int i = 0; i < 4; ++i) {
-            const FilteredSide s = filtered_side<ProvenEdgeFilter>(a[i], b[i]);
-            ASSERT_TRUE(same_bits(lane(f.value, i), s.value)) << "round " << round << " lane " << i;
-            ASSERT_EQ(certain_lane(f.certain, i), s.certain) << "round " << round << " lane " << i;
-            ties += i == 3;
-            certain += s.certain;
-            ++total;
-        }
-    }
-    EXPECT_EQ(ties, 20000);
-    EXPECT_GT(certain, total / 4);
-    EXPECT_LT(certain, total);
-}
-
-// The block reject: exactly the lanes where the scalar test's miss rule fires, and each
-// of them a miss of intersect().
-TEST(LeafBlockLanes, RejectIsTheScalarMissRule) {
-    std::uint64_t rejected = 0, tested = 0;
-    for (const Case& c : built_cases()) {
-        ASSERT_TRUE(c.built.ok());
-        const std::span<const Triangle> tris(c.built.triangles);
-        for (const Ray& ray : test_rays(9, c.built.tree(), tris, 60)) {
-            if (!is_well_formed(ray)) continue;
-            const TrianglePrecomputed p(ray);
-            const BlockReject reject(p);
-            for (std::size_t first = 0; first + 4 <= tris.size(); first += 4 + first % 7) {
-                TriangleBlock b{};
-                for (std::uint32_t i = 0; i < 4; ++i) b.set(i, tris[first + i]);
-                const unsigned misses = reject.misses(b);
-                for (std::uint32_t i = 0; i < 4; ++i) {
-                    const Triangle& t = tris[first + i];
-                    const auto shear = [&](const Vec3& v) {
-                        return detail::shear(v, p.org, p.kx, p.ky, p.kz, p.sx, p.sy);
-                    };
-                    const ShearedVertex a = shear(t.v0), v1 = shear(t.v1), v2 = shear(t.v2);
-                    const FilteredSide su = filtered_side<ProvenEdgeFilter>(v2, v1);
-                    const FilteredSide sw = filtered_side<ProvenEdgeFilter>(v1, a);
-                    const FilteredSide sv = filtered_side<ProvenEdgeFilter>(a, v2);
-                    const bool rule = opposite(su, sw) || opposite(sv, su) || opposite(sv, sw);
-                    const bool lane_rejected = (misses >> i) & 1u;
-                    ASSERT_EQ(lane_rejected, rule) << c.name << ", triangle " << first + i << ", " << describe(ray);
-                    if (lane_rejected) {
-                        ASSERT_FALSE(intersect(p, t, ray.tmin, ray.tmax).hit) << c.name << ", " << describe(ray);
-                    }
-                    rejected += lane_rejected;
-                    ++tested;
-                }
-            }
-        }
-    }
-    EXPECT_GT(rejected, tested / 2) << "most tests are such misses";
-}
-#endif
 
 // ---------------------------------------------------------------------------------
 // The traversal.

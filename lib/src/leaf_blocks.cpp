@@ -10,8 +10,10 @@ namespace {
 
 constexpr std::size_t kAlignmentSlack = alignof(TriangleBlock) - 1;
 
+// The blocks of the references and the zero blocks after them; none without references.
 constexpr std::uint64_t block_count(const TreeView& tree) {
-    return (std::uint64_t{tree.references.size()} + kBlockLanes - 1) / kBlockLanes;
+    const std::uint64_t filled = (std::uint64_t{tree.references.size()} + kBlockLanes - 1) / kBlockLanes;
+    return filled == 0 ? 0 : filled + kMaxBlockGroup - 1;
 }
 
 std::span<std::byte> align16(std::span<std::byte> aux) {
@@ -47,7 +49,7 @@ Status build(const TreeView& tree, const Mesh& mesh, std::span<std::byte> aux, L
     Carver carver(align16(aux));
     TriangleBlock* blocks = carver.take<TriangleBlock>(count);
     if (!carver.fits()) return Status::arena_too_small;
-    for (std::uint64_t b = 0; b < count; ++b) blocks[b] = TriangleBlock{};  // the lanes after the last reference: zero
+    for (std::uint64_t b = 0; b < count; ++b) blocks[b] = TriangleBlock{};  // the lanes after the last reference: zeros
     const std::span<const std::uint32_t> refs = tree.references;
     for (std::size_t k = 0; k < refs.size(); ++k)
         blocks[k / kBlockLanes].set(static_cast<std::uint32_t>(k % kBlockLanes), triangle_at(mesh, refs[k]));

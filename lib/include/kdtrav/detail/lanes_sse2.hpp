@@ -9,12 +9,17 @@
 // the filter uses abs only in sums of nonnegative terms with a positive constant and in
 // comparisons, where the sign of a zero or of a NaN changes no result, so the certain
 // masks are the scalar test's bools, lane by lane.
+//
+// One header per instruction set, each with the same names in its own namespace
+// (lanes_avx2.hpp: eight lanes, lanes_avx512.hpp: sixteen), and one algorithm over them
+// (leaf_block_test.hpp, templated on the `Lanes` struct at the end).
 #pragma once
 #if defined(__SSE2__)
 #include <emmintrin.h>
 
 #include "kdtrav/detail/edge_side.hpp"
 #include "kdtrav/detail/inline.hpp"
+#include "kdtrav/detail/leaf_blocks.hpp"
 
 #define KDTRAV_LANES_SSE2 1
 
@@ -30,7 +35,6 @@ struct Float4 {
     KDTRAV_INLINE Float4() : v(_mm_setzero_ps()) {}
     KDTRAV_INLINE explicit Float4(__m128 x) : v(x) {}
     KDTRAV_INLINE Float4(float f) : v(_mm_set1_ps(f)) {}  // broadcast, as the formulas' constants
-    KDTRAV_INLINE static Float4 load(const float* aligned) { return Float4(_mm_load_ps(aligned)); }
 };
 
 KDTRAV_INLINE Float4 operator+(Float4 a, Float4 b) { return Float4(_mm_add_ps(a.v, b.v)); }
@@ -53,20 +57,15 @@ KDTRAV_INLINE Mask4 positive(Float4 a) { return {_mm_cmpgt_ps(a.v, _mm_setzero_p
 // Bit i: lane i is set.
 KDTRAV_INLINE unsigned bits(Mask4 a) { return static_cast<unsigned>(_mm_movemask_ps(a.m)); }
 
-// A vertex (or the origin) as three lanes of Float4, for shear()'s V3.
-struct Lanes3 {
-    Float4 e[3];
-    KDTRAV_INLINE Float4 operator[](int axis) const { return e[axis]; }
+// What the leaf test is instantiated with: the lane type, its width, and a row of that
+// many consecutive lanes of the leaf blocks (here one block's row: one aligned load).
+struct Lanes {
+    using Float = Float4;
+    static constexpr std::uint32_t kWidth = 4;
+    KDTRAV_INLINE static Float4 row(const TriangleBlock* blocks, int row) {
+        return Float4(_mm_load_ps(blocks->rows[row]));
+    }
 };
-
-KDTRAV_INLINE Lanes3 operator-(const Lanes3& a, const Lanes3& b) {
-    return {{a.e[0] - b.e[0], a.e[1] - b.e[1], a.e[2] - b.e[2]}};
-}
-
-// detail::opposite (triangle.hpp), lane by lane: both signs certain and different.
-KDTRAV_INLINE Mask4 opposite(const FilteredLanes<Float4>& a, const FilteredLanes<Float4>& b) {
-    return a.certain & b.certain & (positive(a.value) ^ positive(b.value));
-}
 
 }  // namespace kdtrav::detail::sse2
 #endif

@@ -8,12 +8,15 @@
 // miss as about half the triangle time on random rays).
 //
 // A block is nine rows of four floats, row 3k + axis holding that coordinate of vertex k
-// of the four triangles: one aligned SSE2 load per row (detail/leaf_block_test.hpp). The
-// lanes after the last reference are zero: a triangle of zero area, which no ray hits,
-// and which the test masks off anyway. Copies of the mesh's floats, bit for bit.
+// of the four triangles: one aligned SSE2 load per row (detail/leaf_block_test.hpp); the
+// AVX2 and AVX-512 leaf tests read the same row of two or four consecutive blocks, so
+// one layout serves every instruction set. The lanes after the last reference are zero:
+// a triangle of zero area, which no ray hits, and which the test masks off anyway; so are
+// the kMaxBlockGroup - 1 blocks after the last, which a wide read starting in the last
+// block reaches. Copies of the mesh's floats, bit for bit.
 //
-// Memory: 144 bytes per four references (36 per reference) and 15 of slack to align the
-// blocks to 16 (leaf_block_bytes()).
+// Memory: 144 bytes per four references (36 per reference), 432 for the three blocks of
+// zeros and 15 of slack to align the blocks to 16 (leaf_block_bytes()).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +29,8 @@
 namespace kdtrav::detail {
 
 inline constexpr std::uint32_t kBlockLanes = 4;
+// The most blocks a leaf test reads at once: four, the sixteen lanes of AVX-512.
+inline constexpr std::uint32_t kMaxBlockGroup = 4;
 
 struct alignas(16) TriangleBlock {
     float rows[9][kBlockLanes];  // rows[3 * k + axis][lane]: coordinate axis of vertex k
@@ -45,13 +50,14 @@ struct alignas(16) TriangleBlock {
 static_assert(sizeof(TriangleBlock) == 144, "nine rows of four floats");
 
 struct LeafBlocks {
-    std::span<const TriangleBlock> blocks;  // block b: the triangles of references 4b .. 4b + 3
+    // Block b: the triangles of references 4b .. 4b + 3; the last kMaxBlockGroup - 1 are zeros.
+    std::span<const TriangleBlock> blocks;
 
     constexpr bool empty() const { return blocks.empty(); }
 };
 
 // Bytes of caller memory build_leaf_blocks() needs, at any alignment of its start: 144 per
-// four references and 15 of alignment slack. 0 for an empty or invalid tree and for a tree
+// four references and per block of zeros after them, and 15 of alignment slack. 0 for an empty or invalid tree and for a tree
 // without references; SIZE_MAX when the size does not fit a size_t.
 std::size_t leaf_block_bytes(const TreeView& tree);
 

@@ -3,6 +3,11 @@
 // leaves tested over leaf blocks (detail/leaf_blocks.hpp, detail/leaf_block_test.hpp):
 // the triangles in reference order in SoA blocks of four, an SSE2 early reject of the
 // lanes the scalar test would reject by its miss rule, the scalar test for the others.
+// LeafblockDirectionOn<Lanes> is the same variant with the leaf test on other lanes
+// (detail::avx2::Lanes, detail::avx512::Lanes: 8 and 16 at once, over the same Data), for
+// translation units compiled for those instruction sets; the tool compiles its leaf loop
+// once per instruction set and chooses at run time (tools/isa.hpp). It is its own type, so
+// the wider code never shares a symbol with LeafblockDirection's.
 // The walk is recursive-direction's, so the leaves, their intervals and the hits are
 // bit-identical to its (same primitive id, closest and any hit).
 //
@@ -15,8 +20,8 @@
 // trace() requires anyway). Any other leaf intersector (user primitives), and every
 // bounded query (a budget counts single tests), gets the per-primitive leaf loop.
 //
-// Memory per ray: tree.depth stack entries of 12 bytes, and with gathering a block of
-// 144. Step bound: nodes.size(); tests: references.size(), as recursive-direction's.
+// Memory per ray: tree.depth stack entries of 12 bytes, and with gathering the blocks of
+// one group (144 bytes per four lanes). Step bound: nodes.size(); tests: references.size(), as recursive-direction's.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -27,13 +32,25 @@
 
 namespace kdtrav {
 
-struct LeafblockDirection {
-    static constexpr const char* name = "leafblock-direction";
+namespace detail {
+struct LeafblockData {
+    TreeView tree;
+    LeafBlocks blocks;  // empty: gathered from the intersector's mesh
+};
+}  // namespace detail
 
-    struct Data {
-        TreeView tree;
-        detail::LeafBlocks blocks;  // empty: gathered from the intersector's mesh
-    };
+template <class Lanes>
+struct LeafblockDirectionOn;
+
+using LeafblockDirection = LeafblockDirectionOn<detail::BaselineLanes>;
+
+template <class Lanes>
+struct LeafblockDirectionOn {
+    static constexpr const char* name = "leafblock-direction";
+    using LeafLanes = Lanes;
+
+    // The same for every Lanes: prepared once, traced on any instruction set.
+    using Data = detail::LeafblockData;
 
     static std::size_t aux_bytes(const TreeView&) { return 0; }
     static Status prepare(const TreeView& tree, std::span<std::byte>, Data& out) {
@@ -62,7 +79,7 @@ struct LeafblockDirection {
             const auto base = detail::make_query<Q>(d.tree, ray, intersector, observer);
             if (!d.blocks.empty()) return walk(base, detail::LaidOutBlocks{d.blocks.blocks.data()});
             using Mesh = std::remove_cvref_t<decltype(base.test.mesh())>;
-            return walk(base, detail::GatheredBlocks<Mesh>{base.test.mesh()});
+            return walk(base, detail::GatheredBlocks<Mesh, Lanes>{base.test.mesh()});
         } else {
             return detail::run_query<Q, RecursiveDirection>(d.tree, ray, intersector, observer);
         }
@@ -72,7 +89,7 @@ private:
     // detail::run_query's start, with the block query in the walk.
     template <Query Q, class Test, class Observer, class Source>
     static Hit walk(const detail::QueryContext<Q, Test, Observer>& base, const Source& source) {
-        detail::BlockQuery<Q, Test, Observer, Source> q(base, source);
+        detail::BlockQuery<Q, Test, Observer, Source, Lanes> q(base, source);
         const RayPrecomputed pre(q.ray);
         const detail::TInterval interval = detail::root_interval(q.tree, pre, q.ray);
         if (interval.lo <= interval.hi) RecursiveDirection::walk(q, pre, interval);
