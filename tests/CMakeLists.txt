@@ -71,6 +71,17 @@ if(TARGET kdtrav_tool)
   endforeach()
 endif()
 
+# Instruction-set dispatch (tools/isa.hpp): every ISA copy of leafblock-direction's leaf
+# loop gives recursive-direction's hit files, and no AVX code is linked outside the ISA
+# copies (tests/tool_isa.sh).
+if(TARGET kdtrav_tool)
+  foreach(mode hits symbols)
+    add_test(NAME tool_isa_${mode}
+             COMMAND ${KDTRAV_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool_isa.sh $<TARGET_FILE:kdtrav_tool>
+                     ${CMAKE_CURRENT_BINARY_DIR}/tool_isa_${mode} ${mode})
+  endforeach()
+endif()
+
 # The package as a consumer sees it: install this build to a temporary prefix, then build
 # and run programs against it with find_package, add_subdirectory and pkg-config
 # (scripts/check_consumers.sh). Not with KDTRAV_FUZZ: a sanitizer-instrumented library is

@@ -103,6 +103,7 @@ double mrays(std::size_t rays, double seconds) { return seconds > 0 ? rays / sec
 
 struct QueryRun {
     std::string who;
+    const char* isa = nullptr;  // the instruction set of a variant with code per ISA (kPerIsa)
     bool peer = false;
     Query query = Query::closest_hit;
     int width = 1;  // rays traced together: a packet variant's lanes, Embree's N of rtcIntersectN
@@ -194,14 +195,24 @@ Rays bench_rays(const ParsedArgs& args, const support::BuiltScene& scene) {
 }
 
 // K timed passes (NullObserver) and one statistics pass per query kind.
+// `isa`: the instruction set of the timed passes of a variant with code per ISA.
 template <class V>
 void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, const std::vector<Query>& queries,
-                   int repeat, unsigned threads, std::vector<Hit>& reference, std::vector<QueryRun>& out) {
+                   int repeat, unsigned threads, Isa isa, std::vector<Hit>& reference, std::vector<QueryRun>& out) {
     const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
     std::vector<Hit> hits(rays.size());
-    PassProgress progress(V::name, queries.size() * (1 + repeat));
+    const std::string who = V::name + (kPerIsa<V> ? std::string(" ") + isa_name(isa) : std::string());
+    PassProgress progress(who, queries.size() * (1 + repeat));
     for (const Query query : queries) {
-        QueryRun run{V::name, false, query, static_cast<int>(group_size<V>()), {}, 0, std::nullopt, {}};
+        QueryRun run{V::name,
+                     kPerIsa<V> ? isa_name(isa) : nullptr,
+                     false,
+                     query,
+                     static_cast<int>(group_size<V>()),
+                     {},
+                     0,
+                     std::nullopt,
+                     {}};
         with_query(query, [&]<Query Q>() {
             // The statistics pass runs first and doubles as the warm-up of the timed ones.
             PerRay p;
@@ -244,8 +255,8 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
             run.per_ray = p;
             progress.pass_done();
             for (int k = 0; k < repeat; ++k) {
-                run.time.add(
-                    bench::time_of([&] { trace_rays_on<V, Q>(threads, prepared.data, scene.triangles, rays, hits); }));
+                run.time.add(bench::time_of(
+                    [&] { trace_rays_on<V, Q>(threads, isa, prepared.data, scene.triangles, rays, hits); }));
                 progress.pass_done();
             }
         });
@@ -302,7 +313,7 @@ void bench_embree(const support::BuiltScene& scene, std::span<const Ray> rays, c
         builds.push_back(build);
         for (const int width : traced)
             for (const Query query : queries) {
-                QueryRun run{embree_who(robust, width), true, query, width, {}, 0, std::nullopt, {}};
+                QueryRun run{embree_who(robust, width), nullptr, true, query, width, {}, 0, std::nullopt, {}};
                 (void)peer->trace(rays, query, hits, width);  // warm-up, untimed, as kdtrav's statistics pass
                 progress.pass_done();
                 for (int k = 0; k < repeat; ++k) {
@@ -393,8 +404,9 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
     head.push_back("agreement");
     Table t(head);
     for (const QueryRun& r : runs) {
-        std::vector<std::string> row{r.who, query_name(r.query), fixed(mrays(n, r.time.cpu()), 3),
-                                     fixed(mrays(n, r.time.wall()), 3), fixed(100.0 * r.found / n, 2)};
+        std::vector<std::string> row{r.isa ? r.who + " (" + r.isa + ")" : r.who, query_name(r.query),
+                                     fixed(mrays(n, r.time.cpu()), 3), fixed(mrays(n, r.time.wall()), 3),
+                                     fixed(100.0 * r.found / n, 2)};
         if (with_peer)
             for (const char* peer : {"embree", "embree-robust"}) {
                 const std::optional<double> x = speed_ratio(runs, r, peer);
@@ -420,10 +432,10 @@ void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays
     for (const QueryRun& r : runs) {
         if (!r.per_ray) continue;
         const PerRay& p = *r.per_ray;
-        s.add_row({r.who, query_name(r.query), fixed(p.inner, 2), fixed(p.leaves, 2), fixed(p.empty, 2),
-                   fixed(p.prims, 2), fixed(p.restarts, 2), fixed(p.backtracks, 2), fixed(p.ropes, 2),
-                   fixed(p.spills, 2), fixed(p.stack_mean, 2), std::to_string(p.stack_max), count(p.steps_max),
-                   count(p.step_bound)});
+        s.add_row({r.isa ? r.who + " (" + r.isa + ")" : r.who, query_name(r.query), fixed(p.inner, 2),
+                   fixed(p.leaves, 2), fixed(p.empty, 2), fixed(p.prims, 2), fixed(p.restarts, 2),
+                   fixed(p.backtracks, 2), fixed(p.ropes, 2), fixed(p.spills, 2), fixed(p.stack_mean, 2),
+                   std::to_string(p.stack_max), count(p.steps_max), count(p.step_bound)});
     }
     s.print(out);
     if (with_packets) print_packet_work(out, runs);
@@ -460,6 +472,7 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
     j.key("traversal").begin_array();
     for (const QueryRun& r : runs) {
         j.begin_object().field("who", r.who).field("peer", r.peer).field("query", query_name(r.query));
+        if (r.isa) j.field("isa", r.isa);
         j.field("packet_width", r.width);
         write_samples(j, r.time);
         j.field("cpu_mrays_per_second", mrays(n, r.time.cpu())).field("wall_mrays_per_second", mrays(n, r.time.wall()));
@@ -519,6 +532,7 @@ int cmd_bench(const std::vector<std::string>& args) {
          {"--entry", "", "", "with --packets: also time packet-entry-W (entry-point search) of each width"},
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
          threads_option(),
+         isa_option(true),
          {"--any-hit", "", "", "also time any-hit queries"},
          {"--peer", "", "embree", "trace the same rays with Embree 3 (robust flag off and on)"},
          method_option(),
@@ -527,6 +541,8 @@ int cmd_bench(const std::vector<std::string>& args) {
         "--packets W runs packet-W besides the --variant set, whose default becomes recursive-direction (the\n"
         "reference every packet lane must equal bit for bit); --variant all runs every variant once.\n"
         "Packets are consecutive rays: --order tiles makes primary-ray packets coherent; random rays are not.\n"
+        "--isa sse2,avx2,avx512 times leafblock-direction once per instruction set (its leaf loop is 4, 8 or 16\n"
+        "lanes wide), each row compared with the reference like any other; the other variants have one build.\n"
         "--threads N traces kdtrav's timed passes on N threads (cpu Mrays/s then counts the CPU time of all of\n"
         "them; wall Mrays/s shows the scaling); builds, the statistics pass and Embree stay on one thread."};
     const ParsedArgs parsed = parse_args(spec, args);
@@ -536,6 +552,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     }
     const int repeat = static_cast<int>(parsed.integer("--repeat", 5, 1, 1000));
     const unsigned threads = threads_from(parsed);
+    const std::vector<Isa> isas = isas_from(parsed, true);
     const std::vector<int> widths = packet_widths_from(parsed, true);
     const std::string variant = parsed.string_or("--variant", widths.empty() ? "all" : default_variant_name());
     const std::vector<std::string> chosen = variant == "all" ? std::vector<std::string>{} : variant_list(variant);
@@ -584,7 +601,11 @@ int cmd_bench(const std::vector<std::string>& args) {
                             " ray/triangle tests per pass); name it with --variant to run it");
             return;
         }
-        bench_variant<V>(scene, rays.rays, queries, repeat, threads, reference, runs);
+        if constexpr (kPerIsa<V>)
+            for (const Isa isa : isas)
+                bench_variant<V>(scene, rays.rays, queries, repeat, threads, isa, reference, runs);
+        else
+            bench_variant<V>(scene, rays.rays, queries, repeat, threads, isas.front(), reference, runs);
     });
     if (with_peer) bench_embree(scene, rays.rays, queries, widths, repeat, reference, builds, runs);
     if (with_peer) notes.push_back(bench::embree_description() + ", device threads=1, default build quality");

@@ -25,6 +25,7 @@ int cmd_trace(const std::vector<std::string>& args) {
          variant_option(),
          {"--any-hit", "", "", "any-hit queries: stop at the first hit found (t and prim of that hit)"},
          threads_option(),
+         isa_option(false),
          method_option(),
          json_option()},
         "prim is the triangle's index in mesh file order. Malformed rays (NaN or infinite components, a zero\n"
@@ -40,6 +41,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     const std::string variant = variant_from(parsed);
     const Query query = parsed.flag("--any-hit") ? Query::any_hit : Query::closest_hit;
     const unsigned threads = threads_from(parsed);
+    const Isa isa = isas_from(parsed, false).front();
 
     std::vector<Ray> rays;
     std::string error;
@@ -48,7 +50,7 @@ int cmd_trace(const std::vector<std::string>& args) {
     const support::Mesh& mesh = input.mesh;
     const support::BuiltScene& scene = input.scene;
     std::vector<Hit> hits;
-    const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits, threads);
+    const bench::Seconds seconds = trace_batch(scene, variant, query, rays, hits, threads, isa);
     if (!support::write_hits(out_path, hits, error)) throw Failure(error);
 
     // check_ray names the rays every variant answers with a miss; the first one is
@@ -66,6 +68,7 @@ int cmd_trace(const std::vector<std::string>& args) {
         t.add_row({"malformed rays (misses)", count(malformed) + ", the first is ray " + count(first_malformed)});
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
     t.add_row({"threads", count(threads)});
+    t.add_row({"instruction set", std::string(isa_name(isa)) + " (leafblock-direction's leaf loop)"});
     t.add_row({"build time", input.from_image() ? "none (tree image)" : fixed(scene.build_seconds, 3) + " s wall"});
     t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
     t.add_row(
@@ -76,7 +79,7 @@ int cmd_trace(const std::vector<std::string>& args) {
         JsonWriter j(std::cout);
         begin_document(j, "trace").field("mesh", mesh.name).field("triangles", mesh.triangles.size());
         j.field("variant", variant).field("query", query_name(query)).field("threads", threads);
-        j.field("rays", rays.size());
+        j.field("isa", isa_name(isa)).field("rays", rays.size());
         j.field("hits", found).field("malformed_rays", malformed).field("build_wall_seconds", scene.build_seconds);
         j.field("trace_cpu_seconds", seconds.cpu).field("trace_wall_seconds", seconds.wall);
         j.field("cpu_mrays_per_second", mrays(seconds.cpu)).field("wall_mrays_per_second", mrays(seconds.wall));

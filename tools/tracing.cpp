@@ -86,14 +86,15 @@ unsigned threads_from(const ParsedArgs& args) {
 }
 
 bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
-                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads) {
+                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads, Isa isa) {
     require_variant(variant);
     hits.assign(rays.size(), Hit{});
     bench::Seconds seconds;
     with_variant(variant, [&]<class V>() {
         const support::PreparedVariant<V> prepared = prepare_or_fail<V>(scene);
         with_query(query, [&]<Query Q>() {
-            seconds = bench::time_of([&] { trace_rays_on<V, Q>(threads, prepared.data, scene.triangles, rays, hits); });
+            seconds =
+                bench::time_of([&] { trace_rays_on<V, Q>(threads, isa, prepared.data, scene.triangles, rays, hits); });
         });
     });
     return seconds;

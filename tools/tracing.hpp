@@ -13,6 +13,7 @@
 
 #include "args.hpp"
 #include "errors.hpp"
+#include "isa.hpp"
 #include "kdtrav/kdtrav.hpp"
 #include "scene.hpp"
 #include "stopwatch.hpp"
@@ -91,24 +92,35 @@ void trace_rays(const typename V::Data& data, std::span<const Triangle> triangle
     }
 }
 
-// Traces like trace_rays, on `threads` threads that take chunks of kThreadChunk rays in
-// turn (whole packets: the same packets as on one thread), each with its own
-// NullObserver. The library keeps no global state and the prepared data is read-only, so
-// the hits do not depend on the thread count. One thread traces the whole span at once.
+// trace_rays with NullObserver, with the leaf loop compiled for `isa` where V has one per
+// instruction set (kPerIsa), V's one build otherwise.
+template <class V, Query Q>
+void trace_rays_isa(Isa isa, const typename V::Data& data, std::span<const Triangle> triangles,
+                    std::span<const Ray> rays, std::span<Hit> hits) {
+    if constexpr (kPerIsa<V>) {
+        trace_leafblocks(isa, data, triangles, rays, hits, Q);
+    } else {
+        NullObserver observer;
+        trace_rays<V, Q>(data, triangles, rays, hits, observer);
+    }
+}
+
+// Traces like trace_rays_isa, on `threads` threads that take chunks of kThreadChunk rays in
+// turn (whole packets: the same packets as on one thread). The library keeps no global
+// state and the prepared data is read-only, so the hits do not depend on the thread
+// count. One thread traces the whole span at once.
 inline constexpr std::size_t kThreadChunk = 4096;  // a multiple of every packet width
 
 template <class V, Query Q>
-void trace_rays_on(unsigned threads, const typename V::Data& data, std::span<const Triangle> triangles,
+void trace_rays_on(unsigned threads, Isa isa, const typename V::Data& data, std::span<const Triangle> triangles,
                    std::span<const Ray> rays, std::span<Hit> hits) {
     static_assert(kThreadChunk % group_size<V>() == 0, "a chunk holds whole packets");
-    NullObserver observer;
-    if (threads <= 1) return trace_rays<V, Q>(data, triangles, rays, hits, observer);
+    if (threads <= 1) return trace_rays_isa<V, Q>(isa, data, triangles, rays, hits);
     std::atomic<std::size_t> next{0};
     const auto work = [&] {
-        NullObserver own;
         for (std::size_t first; (first = next.fetch_add(kThreadChunk)) < rays.size();) {
             const std::size_t n = std::min(kThreadChunk, rays.size() - first);
-            trace_rays<V, Q>(data, triangles, rays.subspan(first, n), hits.subspan(first, n), own);
+            trace_rays_isa<V, Q>(isa, data, triangles, rays.subspan(first, n), hits.subspan(first, n));
         }
     };
     std::vector<std::thread> workers;
@@ -134,10 +146,11 @@ void with_query(Query query, F&& f) {
 constexpr const char* query_name(Query q) { return q == Query::any_hit ? "any-hit" : "closest-hit"; }
 
 // Prepares the named variant (UsageError if unknown) and traces every ray on `threads`
-// threads (trace_rays_on) into hits (resized). Returns the CPU time (of all threads) and
+// threads (trace_rays_on, on `isa`) into hits (resized). Returns the CPU time (of all threads) and
 // the wall time spent tracing (preparation excluded).
 bench::Seconds trace_batch(const support::BuiltScene& scene, std::string_view variant, Query query,
-                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads = 1);
+                           std::span<const Ray> rays, std::vector<Hit>& hits, unsigned threads = 1,
+                           Isa isa = default_isa());
 
 // Traces every ray closest-hit with the named variant, each with its own TraversalStats:
 // the work of every single ray (the cost heat map). Untimed; the hits are discarded.
