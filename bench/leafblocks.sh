@@ -79,7 +79,7 @@ for name, label in (("dragon_primary", "dragon primary"), ("dragon_random", "dra
 print()
 d = load("dragon_primary.1")
 tris, refs, tree = d["triangles"], d["tree"]["references"], d["tree"]["bytes"]
-blocks = 144 * ((refs + 3) // 4) + 15  # LeafblockDirection::block_bytes
+blocks = 144 * ((refs + 3) // 4 + 3) + 15  # LeafblockDirection::block_bytes (3 zero blocks after the last)
 soup = 36 * tris
 embree = next(b for b in d["builds"] if b["who"] == "embree")["bytes"]
 total = tree + blocks + soup
