@@ -58,21 +58,30 @@ std::uint64_t block_seed(std::uint64_t seed, std::uint64_t block) {
     return static_cast<std::uint32_t>(z + block);
 }
 
+// The scene's ray generator: the scene and the cells of its tree's inner nodes (the
+// origins of split-plane rays), computed once rather than for every block: on the dragon
+// that pass over three million nodes cost more than checking the block's rays.
+struct RaySource {
+    explicit RaySource(const support::BuiltScene& s) : scene(s), inner(testkit::inner_cells(s.tree())) {}
+    const support::BuiltScene& scene;
+    const std::vector<testkit::NodeCell> inner;
+};
+
 // The adversarial ray mix of one block, one kind after another (the test kit's
 // generators): random, through a vertex or an edge midpoint, along an edge,
 // axis-aligned (signed zeros), from a split plane (half of them inside it); every 64th
 // ray of the run is made malformed and must miss.
-std::vector<Ray> block_rays(const support::BuiltScene& scene, std::uint64_t seed, std::uint64_t block) {
+std::vector<Ray> block_rays(const RaySource& source, std::uint64_t seed, std::uint64_t block) {
     testkit::Rng rng(block_seed(seed, block));
-    const TreeView& tree = scene.tree();
-    const std::span<const Triangle> triangles = scene.triangles;
+    const TreeView& tree = source.scene.tree();
+    const std::span<const Triangle> triangles = source.scene.triangles;
     const std::size_t per_kind = kRayBlock / 5;
     const std::vector<Ray> kinds[5] = {
         testkit::random_rays(rng, tree.bounds, per_kind),
         testkit::vertex_rays(rng, tree.bounds, triangles, per_kind),
         testkit::edge_rays(rng, triangles, per_kind),
         testkit::axis_aligned_rays(rng, tree.bounds, triangles, per_kind),
-        testkit::split_plane_rays(rng, tree, per_kind),
+        testkit::split_plane_rays(rng, tree, source.inner, per_kind),
     };
     std::vector<Ray> rays;
     rays.reserve(kRayBlock);
@@ -90,8 +99,8 @@ std::vector<Ray> block_rays(const support::BuiltScene& scene, std::uint64_t seed
 // immutable once built and every ray gets its own oracle context, so the threads share
 // nothing but the chunk counter and a counter for the progress bar.
 template <class List>
-std::vector<Counts> check_rays(const verify::Checker<List>& checker, std::uint64_t seed, std::uint64_t first,
-                               std::uint64_t end, std::size_t variant_count, std::size_t threads) {
+std::vector<Counts> check_rays(const verify::Checker<List>& checker, const RaySource& source, std::uint64_t seed,
+                               std::uint64_t first, std::uint64_t end, std::size_t variant_count, std::size_t threads) {
     const std::uint64_t first_chunk = first / kRayChunk, chunks = (end + kRayChunk - 1) / kRayChunk - first_chunk;
     threads = static_cast<std::size_t>(std::max<std::uint64_t>(1, std::min<std::uint64_t>(threads, chunks)));
     std::vector<std::vector<Counts>> shares(threads, std::vector<Counts>(variant_count));
@@ -106,7 +115,7 @@ std::vector<Counts> check_rays(const verify::Checker<List>& checker, std::uint64
                 const std::uint64_t to = std::min(end, (first_chunk + c + 1) * kRayChunk);
                 if (from / kRayBlock != cached) {
                     cached = from / kRayBlock;
-                    rays = block_rays(checker.scene(), seed, cached);
+                    rays = block_rays(source, seed, cached);
                 }
                 for (std::uint64_t i = from; i < to; ++i) {
                     std::vector<verify::Tally> per_variant(variant_count);
@@ -145,8 +154,9 @@ struct Request {
 };
 
 // The run's identity: what the rays and the judgement depend on.
-Identity identity_of(const support::BuiltScene& scene, const support::Mesh& mesh, const Request& request,
+Identity identity_of(const RaySource& source, const support::Mesh& mesh, const Request& request,
                      std::vector<std::string> names) {
+    const support::BuiltScene& scene = source.scene;
     const TreeView& tree = scene.tree();
     Identity id;
     id.tool_version = kToolVersion;
@@ -155,7 +165,7 @@ Identity identity_of(const support::BuiltScene& scene, const support::Mesh& mesh
     h = fnv1a(tree.references.data(), tree.references.size_bytes(), h);
     h = fnv1a(&tree.bounds, sizeof tree.bounds, h);
     id.tree_digest = digest_hex(fnv1a(&tree.depth, sizeof tree.depth, h));
-    const std::vector<Ray> block0 = block_rays(scene, request.seed, 0);
+    const std::vector<Ray> block0 = block_rays(source, request.seed, 0);
     id.rays_digest = digest_hex(fnv1a(block0.data(), block0.size() * sizeof(Ray)));
     id.triangles = scene.triangles.size();
     id.nodes = tree.nodes.size();
@@ -193,18 +203,23 @@ std::unique_ptr<verify::Checker<List>> make_checker(Input& input) {
     return std::make_unique<verify::Checker<List>>(input.mesh.triangles);
 }
 
+// `selection`: the variants of List to check, all when empty.
 template <class List>
-int verify_with(Input& input, const Request& request) {
+int verify_with(Input& input, const Request& request, const std::vector<std::string>& selection = {}) {
     std::ostream& out = request.json ? std::cerr : std::cout;  // with --json, the text report goes to stderr
     using Clock = std::chrono::steady_clock;
     const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     const auto start = Clock::now();
     const std::unique_ptr<verify::Checker<List>> checked = make_checker<List>(input);
+    if (!selection.empty())
+        if (const std::string unknown = checked->select(selection); !unknown.empty())
+            throw UsageError("--variant: no variant named '" + unknown + "' (see kdtrav variants)");
     const verify::Checker<List>& checker = *checked;
     if (!checker.built()) throw Failure(input.mesh.name + ": " + checker.build_error());
 
+    const RaySource source(checker.scene());
     Result result;
-    result.identity = identity_of(checker.scene(), input.mesh, request, verify::Checker<List>::variant_names());
+    result.identity = identity_of(source, input.mesh, request, checker.selected_names());
     result.single_ray = request.single_ray != kNoRay;
     result.shard = result.single_ray ? Shard{1, 1, request.single_ray, request.single_ray + 1}
                                      : shard_of(request.rays, request.shard_index, request.shard_count);
@@ -224,7 +239,7 @@ int verify_with(Input& input, const Request& request) {
     }
     result.tree_seconds = since(tree_start);
     const auto rays_start = Clock::now();
-    result.variants = check_rays(checker, request.seed, result.shard.first_ray, result.shard.end_ray,
+    result.variants = check_rays(checker, source, request.seed, result.shard.first_ray, result.shard.end_ray,
                                  result.identity.variants.size(), request.threads);
     result.ray_seconds = since(rays_start);
 
@@ -282,8 +297,8 @@ int cmd_verify(const std::vector<std::string>& args) {
         {"MESH"},
         0,
         "Check every variant against the robustness contract with the exact oracle on a mesh.",
-        {{"--variant", "", "NAME|all",
-          "variant to check (default: all), or a broken one of the test kit (broken-early-exit, ...)"},
+        {{"--variant", "", "NAME[,NAME...]|all",
+          "variants to check (default: all), or a broken one of the test kit (broken-early-exit, ...)"},
          {"--rays", "", "N", "number of rays (default 2000)"},
          {"--seed", "", "S", "seed of the ray generator (default 1)"},
          {"--threads", "", "N", "threads checking rays (default: one per core); the result does not depend on it"},
@@ -341,6 +356,15 @@ int cmd_verify(const std::vector<std::string>& args) {
     else
         input.mesh = load_input_mesh(request.mesh_arg);
     if (request.variant == "all") return verify_with<Variants>(input, request);
+    if (request.variant.find(',') != std::string::npos) {
+        std::vector<std::string> names;
+        for (std::size_t from = 0; from <= request.variant.size();) {
+            const std::size_t comma = std::min(request.variant.find(',', from), request.variant.size());
+            names.push_back(request.variant.substr(from, comma - from));
+            from = comma + 1;
+        }
+        return verify_with<Variants>(input, request, names);
+    }
     int status = kExitOk;
     const auto run = [&]<class V>() { status = verify_with<VariantList<V>>(input, request); };
     if (!with_variant(request.variant, run) && !with_broken_variant(request.variant, run))

@@ -4,6 +4,7 @@
 #include "candidates.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "kdtrav/leaf_intersector.hpp"
@@ -62,6 +63,8 @@ CandidateSet::CandidateSet(std::span<const Triangle> triangles, double bound_sca
     }
     nodes_.reserve(2 * triangles.size() / kLeafSize + 1);
     build(0, static_cast<std::uint32_t>(triangles.size()), boxes);
+    boxes_.resize(order_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) boxes_[i] = boxes[order_[i]];
 }
 
 // Median split of the centroids on the axis of their widest spread: depth about
@@ -117,19 +120,22 @@ bool CandidateSet::candidates(const Ray& ray, std::vector<std::uint32_t>& out) c
     line.tolerance = bound_scale_ * (float_test_error_bound(m) + 0x1p-49 * m);
 
     const std::size_t before = out.size();
-    std::vector<std::uint32_t> stack{0};
-    while (!stack.empty()) {
-        const Node& n = nodes_[stack.back()];
-        const auto index = stack.back();
-        stack.pop_back();
+    // Median splits halve the count at each level: the depth is below 32 + 1, and the
+    // stack holds at most one pending sibling per level.
+    std::array<std::uint32_t, 40> stack;
+    std::size_t size = 0;
+    stack[size++] = 0;
+    while (size > 0) {
+        const auto index = stack[--size];
+        const Node& n = nodes_[index];
         if (!line.may_meet(n.box)) continue;
         if (n.count == 0) {
-            stack.push_back(n.right);
-            stack.push_back(index + 1);
+            stack[size++] = n.right;
+            stack[size++] = index + 1;
             continue;
         }
         for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-            if (line.may_meet(support::bounds_of(triangles_[order_[i]]))) out.push_back(order_[i]);
+            if (line.may_meet(boxes_[i])) out.push_back(order_[i]);
     }
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
     return true;
@@ -138,6 +144,10 @@ bool CandidateSet::candidates(const Ray& ray, std::vector<std::uint32_t>& out) c
 Hit CandidateSet::closest(const Ray& ray) const {
     std::vector<std::uint32_t> list;
     if (!candidates(ray, list)) return testkit::brute_force(triangles_, ray);
+    return closest_of(ray, list);
+}
+
+Hit CandidateSet::closest_of(const Ray& ray, std::span<const std::uint32_t> list) const {
     Hit best;
     best.t = ray.tmax;
     auto test = TriangleIntersector(triangles_).for_ray(ray);

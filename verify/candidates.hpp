@@ -36,6 +36,9 @@ public:
 
     // testkit::brute_force(triangles, ray), closest hit, bit for bit.
     Hit closest(const Ray& ray) const;
+    // The same from this ray's candidates(), when they were found (the float test on
+    // them in index order).
+    Hit closest_of(const Ray& ray, std::span<const std::uint32_t> candidates) const;
 
     std::size_t node_count() const { return nodes_.size(); }
 
@@ -51,6 +54,7 @@ private:
     double bound_scale_;
     std::vector<Node> nodes_;
     std::vector<std::uint32_t> order_;
+    std::vector<Box> boxes_;  // boxes_[i]: the box of triangle order_[i]
 };
 
 }  // namespace kdtrav::verify

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -129,6 +130,22 @@ void TreeContext::check_references(Tally& tally) const {
     }
 }
 
+std::vector<TestedPrimitives::Run> tested_set(std::initializer_list<const TestedPrimitives*> records) {
+    std::vector<TestedPrimitives::Run> runs;
+    for (const TestedPrimitives* r : records) runs.insert(runs.end(), r->runs.begin(), r->runs.end());
+    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<TestedPrimitives::Run> set;
+    for (const auto& r : runs) {
+        if (!set.empty() && r.first <= set.back().end()) {
+            const std::uint64_t end = std::max(set.back().end(), r.end());
+            set.back().count = static_cast<std::uint32_t>(end - set.back().first);
+        } else {
+            set.push_back(r);
+        }
+    }
+    return set;
+}
+
 // ---------------------------------------------------------------------------------
 // Per-ray memo.
 
@@ -144,8 +161,16 @@ std::string decision_problem(const Triangle& tri, const Ray& ray, bool hit) {
 }
 
 struct RayContext::Memo {
-    const TreeContext* tree = nullptr;
+    Memo(const TreeContext& t, const Ray& r) : tree(&t), ray(r), frame(r) {
+        bounded = t.candidates().candidates(r, candidates);
+    }
+
+    const TreeContext* tree;
     Ray ray;
+    TrianglePrecomputed frame;  // the float test's, for EX's line_hit
+    // D's candidate set for this ray (candidates.hpp), when its bound applies (`bounded`).
+    bool bounded = false;
+    std::vector<std::uint32_t> candidates;
     std::unordered_map<std::uint32_t, ParamInterval> leaf_interval;  // cell ∩ [tmin, +inf)
     std::map<std::uint32_t, std::vector<std::uint32_t>> touched;     // by t_stop bits
     std::map<std::pair<std::uint32_t, std::uint32_t>, bool> touches_prim;
@@ -197,14 +222,19 @@ struct RayContext::Memo {
         return touched.emplace(key, oracle::touching(s, tree->triangles(), candidates)).first->second;
     }
 
-    // EX per triangle, once per ray: "" or the problem.
-    const std::string& decision(std::uint32_t prim) {
+    // EX for one triangle: "" or the problem. A triangle outside the candidate set is
+    // missed by the exact line: a point of the line in the triangle lies in the triangle's
+    // box and every box above it, whose widened line test it would pass (section 2.2). So
+    // the exact predicate there is a miss, and only the float test's decision is asked,
+    // each time (a brute-force run hands over 10^6 of them, a memo would cost more than
+    // the test). A candidate, or any triangle when the bound does not apply, goes to the
+    // filtered oracle once per ray; so does a non-candidate the test says it hits.
+    const std::string& decision(std::uint32_t prim, bool candidate) {
+        static const std::string no_problem;
+        const Triangle& tri = tree->triangles()[prim];
+        if (bounded && !candidate && !line_hit(frame, tri)) return no_problem;
         auto it = decisions.find(prim);
-        if (it == decisions.end())
-            it = decisions
-                     .emplace(prim,
-                              decision_problem(tree->triangles()[prim], ray, line_hit(tree->triangles()[prim], ray)))
-                     .first;
+        if (it == decisions.end()) it = decisions.emplace(prim, decision_problem(tri, ray, line_hit(frame, tri))).first;
         return it->second;
     }
 
@@ -219,17 +249,48 @@ struct RayContext::Memo {
     static constexpr std::size_t kAllTrianglesLimit = 4096;
 };
 
+// What the judgement of a run's answers depends on (Judge::answers): a run recorded with
+// the same values gets the same verdict, whichever variant made it.
+struct RunRecord {
+    struct QueryPart {
+        explicit QueryPart(const QueryRecord& q)
+            : hit(q.hit), leaves(q.leaves), tested(q.tested), inner_nodes(q.stats.inner_nodes) {}
+        Hit hit;
+        std::vector<std::uint32_t> leaves;
+        TestedPrimitives tested;
+        std::uint64_t inner_nodes;
+        bool same(const QueryRecord& q) const {
+            return same_hit(hit, q.hit) && inner_nodes == q.stats.inner_nodes && leaves == q.leaves &&
+                   tested == q.tested;
+        }
+    };
+    RunRecord(const VariantRun& run, PropertyMask m, Tally t)
+        : closest(run.closest), any(run.any), mask(m.bits), verdict(std::move(t)) {}
+    QueryPart closest, any;
+    std::uint32_t mask;
+    Tally verdict;  // with no violation
+    bool same(const VariantRun& run, PropertyMask m) const {
+        return mask == m.bits && closest.same(run.closest) && any.same(run.any);
+    }
+};
+
+// The verdicts on this ray so far: most variants walk the same leaves, test the same
+// primitives and answer the same bits as another one, and are judged once.
+struct RayContext::Verdicts {
+    std::vector<RunRecord> clean;
+};
+
 RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside)
     : tree_(tree),
       ray_(ray),
       well_formed_(is_well_formed(ray)),
       from_inside_(from_inside),
-      memo_(std::make_unique<Memo>()) {
-    memo_->tree = &tree;
-    memo_->ray = ray;
+      memo_(std::make_unique<Memo>(tree, ray)),
+      verdicts_(std::make_unique<Verdicts>()) {
     // Brute force: the same float test and tie-break as every variant's intersector, on
     // a proven superset of the triangles it can accept (docs/verification.md 2.2).
-    brute_closest_ = tree.candidates().closest(ray);
+    brute_closest_ = memo_->bounded ? tree.candidates().closest_of(ray, memo_->candidates)
+                                    : testkit::brute_force(tree.triangles(), ray);
 }
 
 RayContext::~RayContext() = default;
@@ -342,15 +403,11 @@ struct Judge {
     // Linear in the number of tests: a brute-force run on a real mesh hands every one of
     // its ~10^6 triangles over, twice per ray, and sorting those dominated `kdtrav verify`.
     bool tests_everything(const QueryRecord& q) const {
-        const std::size_t n = tree.triangles().size();
+        const std::uint64_t n = tree.triangles().size();
         if (q.tested.size() < n) return false;  // the common case, every tree variant
-        std::vector<bool> seen(n);
-        std::size_t distinct = 0;
-        for (const std::uint32_t prim : q.tested)
-            if (prim < n && !seen[prim]) {
-                seen[prim] = true;
-                ++distinct;
-            }
+        std::uint64_t distinct = 0;
+        for (const auto& r : tested_set({&q.tested}))
+            distinct += std::min(r.end(), n) - std::min<std::uint64_t>(r.first, n);
         return distinct == n;
     }
 
@@ -369,17 +426,14 @@ struct Judge {
     void primitives(const QueryRecord& q, float t_stop, const char* query) {
         if (!mask.has(Property::PC)) return;
         tally.check(Property::PC);
-        // One pass over the tests, marking the (few, sorted) touched triangles: linear in
-        // the tests, so a brute-force run over a whole mesh costs no sort.
+        // The (few) touched triangles looked up in the set of runs tested: a brute-force
+        // run over a whole mesh is one run.
         const std::vector<std::uint32_t>& touched = memo.touched_up_to(t_stop);
-        std::vector<bool> was_tested(touched.size());
-        for (const std::uint32_t prim : q.tested) {
-            const auto it = std::lower_bound(touched.begin(), touched.end(), prim);
-            if (it != touched.end() && *it == prim) was_tested[static_cast<std::size_t>(it - touched.begin())] = true;
-        }
-        for (std::size_t k = 0; k < touched.size(); ++k) {
-            if (was_tested[k]) continue;
-            const std::uint32_t prim = touched[k];
+        const auto tested = tested_set({&q.tested});
+        for (const std::uint32_t prim : touched) {
+            const auto after = std::upper_bound(tested.begin(), tested.end(), prim,
+                                                [](std::uint32_t p, const auto& r) { return p < r.first; });
+            if (after != tested.begin() && prim < std::prev(after)->end()) continue;
             const auto contact = oracle::first_contact(memo.segment(t_stop), tree.triangles()[prim]);
             tally.violate(Property::PC, run.name,
                           where(query) + ": answer " + describe(q.hit) + "; triangle " + std::to_string(prim) + " " +
@@ -436,10 +490,16 @@ struct Judge {
     void exact_decision() {
         if (!mask.has(Property::EX)) return;
         tally.check(Property::EX);
-        for (const QueryRecord* q : {&run.closest, &run.any})
-            for (const std::uint32_t prim : q->tested) {
-                if (prim >= tree.triangles().size()) continue;
-                const std::string& problem = memo.decision(prim);
+        // Each triangle either query handed over once, in index order, walking the
+        // ray's sorted candidates alongside.
+        const std::uint64_t n = tree.triangles().size();
+        const std::vector<std::uint32_t>& candidates = memo.candidates;
+        std::size_t next = 0;  // the first candidate not below prim
+        for (const auto& r : tested_set({&run.closest.tested, &run.any.tested}))
+            for (std::uint64_t i = r.first; i < std::min(r.end(), n); ++i) {
+                const auto prim = static_cast<std::uint32_t>(i);
+                while (next < candidates.size() && candidates[next] < prim) ++next;
+                const std::string& problem = memo.decision(prim, next < candidates.size() && candidates[next] == prim);
                 if (problem.empty()) continue;
                 tally.violate(Property::EX, run.name, where("closest") + ": " + problem);
                 return;
@@ -458,12 +518,25 @@ struct Judge {
         }
     }
 
-    void all() {
-        if (!context.well_formed()) return bad_ray();
+    // BR, T and the empty segment; whether the answers are left to judge.
+    bool preliminaries() {
+        if (!context.well_formed()) {
+            bad_ray();
+            return false;
+        }
         termination(run.closest, "closest");
         termination(run.any, "any");
-        if (run.closest.aborted || run.any.aborted) return;
-        if (ray().tmin == std::numeric_limits<float>::infinity()) return empty_segment();
+        if (run.closest.aborted || run.any.aborted) return false;
+        if (ray().tmin == std::numeric_limits<float>::infinity()) {
+            empty_segment();
+            return false;
+        }
+        return true;
+    }
+
+    // SC, PC, D, AH, EX and W: functions of the run's answers, leaves, tests and inner
+    // node count alone (RunRecord), given the ray and the tree.
+    void answers() {
         const float t_stop = run.closest.hit.found() ? run.closest.hit.t : ray().tmax;
         coverage(run.closest, t_stop, "closest");
         primitives(run.closest, t_stop, "closest");
@@ -481,7 +554,17 @@ struct Judge {
 }  // namespace
 
 void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun& run, PropertyMask mask, Tally& tally) {
-    Judge{tree, ray, ray.memo(), run, mask, tally}.all();
+    Judge judge{tree, ray, ray.memo(), run, mask, tally};
+    if (!judge.preliminaries()) return;
+    // A verdict is reused only when it found nothing: a violation is judged again, so
+    // that its report names this variant.
+    std::vector<RunRecord>& clean = ray.verdicts().clean;
+    for (const RunRecord& r : clean)
+        if (r.same(run, mask)) return tally.add(r.verdict);
+    Tally verdict;
+    Judge{tree, ray, ray.memo(), run, mask, verdict}.answers();
+    tally.add(verdict);
+    if (verdict.ok()) clean.emplace_back(run, mask, std::move(verdict));
 }
 
 void report_prepare_failure(const std::string& variant, Status status, Tally& tally) {

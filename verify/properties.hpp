@@ -30,10 +30,12 @@
 //       predicate for the ray's line (oracle::line_crossing): it crosses the closed
 //       triangle transversally; only t and the barycentrics are rounded.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <memory>
@@ -80,11 +82,36 @@ struct Tally {
     std::string summary() const;  // one line per property with checks
 };
 
+// The primitives handed to the intersector, in order, as runs of consecutive indices: a
+// brute-force run over a whole mesh is one run, not 10^6 entries to store and judge.
+struct TestedPrimitives {
+    struct Run {
+        std::uint32_t first = 0, count = 0;
+        std::uint64_t end() const { return std::uint64_t{first} + count; }
+        friend bool operator==(const Run&, const Run&) = default;
+    };
+    std::vector<Run> runs;  // in testing order
+    std::uint64_t total = 0;
+
+    void push(std::uint32_t prim) {
+        ++total;
+        if (!runs.empty() && runs.back().end() == prim)
+            ++runs.back().count;
+        else
+            runs.push_back({prim, 1});
+    }
+    std::uint64_t size() const { return total; }
+    friend bool operator==(const TestedPrimitives&, const TestedPrimitives&) = default;
+};
+
+// The set of primitives some records handed over: sorted, disjoint, non-adjacent runs.
+std::vector<TestedPrimitives::Run> tested_set(std::initializer_list<const TestedPrimitives*> records);
+
 // What one traversal did.
 struct QueryRecord {
     Hit hit;
     std::vector<std::uint32_t> leaves;  // leaf node indices, in visiting order
-    std::vector<std::uint32_t> tested;  // primitives handed to the intersector
+    TestedPrimitives tested;            // primitives handed to the intersector
     TraversalStats stats;
     bool aborted = false;  // the step guard fired: the traversal was not ending
 };
@@ -116,7 +143,7 @@ public:
     }
     void primitive_test(std::uint32_t prim) {
         record_.stats.primitive_test(prim);
-        record_.tested.push_back(prim);
+        record_.tested.push(prim);
         if (record_.stats.primitive_tests > guard_tests_) throw StepGuardExceeded{};
     }
     void stack_depth(std::uint32_t depth) { record_.stats.stack_depth(depth); }
@@ -216,6 +243,8 @@ public:
 
     struct Memo;  // oracle values, defined in properties.cpp
     Memo& memo() const { return *memo_; }
+    struct Verdicts;  // the clean judgements of this ray's runs so far (check_run)
+    Verdicts& verdicts() const { return *verdicts_; }
 
 private:
     const TreeContext& tree_;
@@ -223,6 +252,7 @@ private:
     bool well_formed_, from_inside_;
     Hit brute_closest_;
     std::unique_ptr<Memo> memo_;
+    std::unique_ptr<Verdicts> verdicts_;
 };
 
 // Judges one variant's run of the ray of `ray` (closest-hit and any-hit).
@@ -234,10 +264,12 @@ void report_prepare_failure(const std::string& variant, Status status, Tally& ta
 // EX for one triangle and ray: the library's decision for the ray's whole line,
 // intersect() over [-inf, FLT_MAX] (with the filter a teeth test may plant).
 template <class Filter = ProvenEdgeFilter>
+bool line_hit(const TrianglePrecomputed& ray, const Triangle& tri) {
+    return intersect<Filter>(ray, tri, -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::max()).hit;
+}
+template <class Filter = ProvenEdgeFilter>
 bool line_hit(const Triangle& tri, const Ray& ray) {
-    return intersect<Filter>(TrianglePrecomputed(ray), tri, -std::numeric_limits<float>::infinity(),
-                             std::numeric_limits<float>::max())
-        .hit;
+    return line_hit<Filter>(TrianglePrecomputed(ray), tri);
 }
 
 // "" when `hit` (the test's decision for the line) is the exact predicate for the ray's
@@ -293,28 +325,52 @@ public:
         if (!built_ok_) return;
         if (mask.has(Property::RC)) tree_->check_references(tally);
         if (mask.has(Property::PR)) {
-            std::apply([&](const auto&... p) { (check_prepared(p, tally), ...); }, prepared_->prepared);
+            std::size_t i = 0;
+            std::apply([&](const auto&... p) { ((selected_[i++] ? check_prepared(p, tally) : void()), ...); },
+                       prepared_->prepared);
         }
     }
 
-    // Every variant of the list on one ray.
+    // Every selected variant of the list on one ray.
     void check_ray(const Ray& ray, Tally& tally, PropertyMask mask = {}, bool from_inside = false) const {
         if (!built_ok_) return;
         const RayContext context(*tree_, ray, from_inside);
-        std::apply([&](const auto&... p) { (check_one(p, context, mask, tally), ...); }, prepared_->prepared);
+        std::size_t i = 0;
+        std::apply([&](const auto&... p) { ((selected_[i++] ? check_one(p, context, mask, tally) : void()), ...); },
+                   prepared_->prepared);
     }
 
-    // Every variant of the list on one ray, each into its own tally (in list order).
+    // Every selected variant on one ray, each into its own tally (in list order).
     void check_ray_each(const Ray& ray, std::span<Tally> per_variant, PropertyMask mask = {},
                         bool from_inside = false) const {
         if (!built_ok_) return;
         const RayContext context(*tree_, ray, from_inside);
-        std::size_t i = 0;
-        std::apply([&](const auto&... p) { (check_one(p, context, mask, per_variant[i++]), ...); },
-                   prepared_->prepared);
+        std::size_t i = 0, k = 0;
+        std::apply(
+            [&](const auto&... p) { ((selected_[i++] ? check_one(p, context, mask, per_variant[k++]) : void()), ...); },
+            prepared_->prepared);
     }
 
+    // The list's variants, all selected unless select() chose some.
     static std::vector<std::string> variant_names() { return names(List{}); }
+    std::vector<std::string> selected_names() const {
+        std::vector<std::string> all = variant_names(), chosen;
+        for (std::size_t i = 0; i < all.size(); ++i)
+            if (selected_[i]) chosen.push_back(all[i]);
+        return chosen;
+    }
+    // Checks only the named variants (one or more of the list's); returns a name the list
+    // does not have, or "" when all were found.
+    std::string select(const std::vector<std::string>& chosen) {
+        const std::vector<std::string> all = variant_names();
+        selected_.fill(false);
+        for (const std::string& name : chosen) {
+            const auto it = std::find(all.begin(), all.end(), name);
+            if (it == all.end()) return name;
+            selected_[static_cast<std::size_t>(it - all.begin())] = true;
+        }
+        return "";
+    }
 
 private:
     void adopt_tree() {
@@ -350,6 +406,12 @@ private:
 
     bool built_ok_ = false;
     std::string build_error_;
+    std::array<bool, List::size> selected_ = filled(true);
+    static constexpr std::array<bool, List::size> filled(bool value) {
+        std::array<bool, List::size> a{};
+        a.fill(value);
+        return a;
+    }
     support::BuiltScene scene_;
     std::unique_ptr<TreeContext> tree_;
     std::unique_ptr<PreparedList<List>> prepared_;

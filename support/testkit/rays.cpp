@@ -187,7 +187,10 @@ std::vector<Ray> edge_rays(Rng& rng, std::span<const Triangle> triangles, std::s
 }
 
 std::vector<Ray> split_plane_rays(Rng& rng, const TreeView& tree, std::size_t count) {
-    const std::vector<NodeCell> inner = inner_cells(tree);
+    return split_plane_rays(rng, tree, inner_cells(tree), count);
+}
+
+std::vector<Ray> split_plane_rays(Rng& rng, const TreeView& tree, std::span<const NodeCell> inner, std::size_t count) {
     if (inner.empty()) return random_rays(rng, tree.bounds, count);
     const Box box = enlarged(tree.bounds);
     return generate(count, [&] {

@@ -17,6 +17,7 @@
 #include "kdtrav/tree.hpp"
 #include "kdtrav/triangle.hpp"
 #include "testkit/rng.hpp"
+#include "testkit/trees.hpp"
 
 namespace kdtrav::testkit {
 
@@ -42,6 +43,9 @@ std::vector<Ray> edge_rays(Rng& rng, std::span<const Triangle> triangles, std::s
 // Origins exactly on the split plane of an inner node of the tree, inside the node's
 // cell; half of them with dir[axis] = +0 or -0, i.e. lying in the plane.
 std::vector<Ray> split_plane_rays(Rng& rng, const TreeView& tree, std::size_t count);
+// The same rays from the tree's inner_cells(), computed once by a caller that makes many
+// sets (computing them costs a pass over every node).
+std::vector<Ray> split_plane_rays(Rng& rng, const TreeView& tree, std::span<const NodeCell> inner, std::size_t count);
 
 // Random rays whose tmin or tmax is the computed distance to a split plane or cell face
 // (the library's own formula and the correctly rounded quotient, plus or minus an ulp).

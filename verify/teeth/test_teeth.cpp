@@ -13,6 +13,8 @@
 #include "properties.hpp"
 #include "rc_support.hpp"
 #include "testkit/broken_variants.hpp"
+#include "testkit/rays.hpp"
+#include "testkit/scenes.hpp"
 
 namespace kdtrav::verify {
 namespace {
@@ -75,6 +77,49 @@ TEST(TeethExact, TooSmallFilterBoundIsCaughtByEX) {
     EXPECT_GT(broken, 0) << "a 16x too small filter bound was not caught in " << cases << " edge rays";
     EXPECT_EQ(proven, 0);
     std::printf("K/16 filter caught after %d edge rays; first:\n%s\n", cases, first.c_str());
+}
+
+// The judgement is shared across variants (check_run reuses the clean verdict of a run
+// recorded with the same answers, leaves and tests): a broken variant among correct ones
+// must still be caught, and each variant's tally must be what it is when checked alone.
+template <class V>
+std::vector<Tally> alone(const std::vector<Triangle>& triangles, std::span<const Ray> rays) {
+    const Checker<VariantList<V>> checker(triangles);
+    std::vector<Tally> tallies(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) checker.check_ray(rays[i], tallies[i]);
+    return tallies;
+}
+
+TEST(TeethShared, ABrokenVariantAmongCorrectOnesIsCaught) {
+    using List = VariantList<RecursiveDirection, testkit::teeth::EarlyExit, Sequential, RecursiveDirection2v>;
+    const std::vector<Triangle> triangles = testkit::random_soup(11, 400);
+    const Checker<List> checker(triangles);
+    ASSERT_TRUE(checker.built());
+    const std::vector<Ray> rays = testkit::mixed_rays(5, checker.scene().tree(), triangles, 3000);
+    std::vector<std::vector<Tally>> shared(List::size, std::vector<Tally>(rays.size()));
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        std::vector<Tally> each(List::size);
+        checker.check_ray_each(rays[i], each);
+        for (std::size_t v = 0; v < List::size; ++v) shared[v][i] = each[v];
+    }
+    const std::vector<Tally> by_itself[] = {
+        alone<RecursiveDirection>(triangles, rays), alone<testkit::teeth::EarlyExit>(triangles, rays),
+        alone<Sequential>(triangles, rays), alone<RecursiveDirection2v>(triangles, rays)};
+    std::uint64_t broken = 0;
+    for (std::size_t v = 0; v < List::size; ++v)
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const Tally &a = shared[v][i], &b = by_itself[v][i];
+            ASSERT_EQ(a.checked, b.checked) << "variant " << v << " ray " << i;
+            ASSERT_EQ(a.violated, b.violated) << "variant " << v << " ray " << i;
+            ASSERT_EQ(a.d_exemptions, b.d_exemptions) << "variant " << v << " ray " << i;
+            if (v == 1)
+                broken += a.total_violations();
+            else
+                ASSERT_TRUE(a.ok()) << a.summary();
+        }
+    EXPECT_GT(broken, 0u) << "broken-early-exit was not caught among correct variants";
+    std::printf("broken-early-exit: %llu violations on %zu rays among three correct variants\n",
+                static_cast<unsigned long long>(broken), rays.size());
 }
 
 }  // namespace
