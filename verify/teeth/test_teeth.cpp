@@ -90,8 +90,11 @@ std::vector<Tally> alone(const std::vector<Triangle>& triangles, std::span<const
     return tallies;
 }
 
-TEST(TeethShared, ABrokenVariantAmongCorrectOnesIsCaught) {
-    using List = VariantList<RecursiveDirection, testkit::teeth::EarlyExit, Sequential, RecursiveDirection2v>;
+TEST(TeethShared, BrokenVariantsAmongCorrectOnesAreCaught) {
+    // The broken ones: a wrong answer (early exit: D), and right answers from leaves that
+    // do not cover the segment (unwidened split distances: SC, PC).
+    using testkit::teeth::EarlyExit, testkit::teeth::UnwidenedSplit;
+    using List = VariantList<RecursiveDirection, EarlyExit, Sequential, UnwidenedSplit, RecursiveDirection2v>;
     const std::vector<Triangle> triangles = testkit::random_soup(11, 400);
     const Checker<List> checker(triangles);
     ASSERT_TRUE(checker.built());
@@ -102,24 +105,26 @@ TEST(TeethShared, ABrokenVariantAmongCorrectOnesIsCaught) {
         checker.check_ray_each(rays[i], each);
         for (std::size_t v = 0; v < List::size; ++v) shared[v][i] = each[v];
     }
-    const std::vector<Tally> by_itself[] = {
-        alone<RecursiveDirection>(triangles, rays), alone<testkit::teeth::EarlyExit>(triangles, rays),
-        alone<Sequential>(triangles, rays), alone<RecursiveDirection2v>(triangles, rays)};
-    std::uint64_t broken = 0;
+    const std::vector<Tally> by_itself[] = {alone<RecursiveDirection>(triangles, rays),
+                                            alone<EarlyExit>(triangles, rays), alone<Sequential>(triangles, rays),
+                                            alone<UnwidenedSplit>(triangles, rays),
+                                            alone<RecursiveDirection2v>(triangles, rays)};
+    std::uint64_t violations[List::size] = {};
     for (std::size_t v = 0; v < List::size; ++v)
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const Tally &a = shared[v][i], &b = by_itself[v][i];
             ASSERT_EQ(a.checked, b.checked) << "variant " << v << " ray " << i;
             ASSERT_EQ(a.violated, b.violated) << "variant " << v << " ray " << i;
             ASSERT_EQ(a.d_exemptions, b.d_exemptions) << "variant " << v << " ray " << i;
-            if (v == 1)
-                broken += a.total_violations();
-            else
-                ASSERT_TRUE(a.ok()) << a.summary();
+            violations[v] += a.total_violations();
         }
-    EXPECT_GT(broken, 0u) << "broken-early-exit was not caught among correct variants";
-    std::printf("broken-early-exit: %llu violations on %zu rays among three correct variants\n",
-                static_cast<unsigned long long>(broken), rays.size());
+    EXPECT_EQ(violations[0] + violations[2] + violations[4], 0u);
+    EXPECT_GT(violations[1], 0u) << "broken-early-exit was not caught among correct variants";
+    EXPECT_GT(violations[3], 0u) << "broken-unwidened-split was not caught among correct variants";
+    std::printf(
+        "among three correct variants on %zu rays: broken-early-exit %llu violations, "
+        "broken-unwidened-split %llu\n",
+        rays.size(), static_cast<unsigned long long>(violations[1]), static_cast<unsigned long long>(violations[3]));
 }
 
 }  // namespace
