@@ -1,16 +1,19 @@
 // SPDX-License-Identifier: Apache-2.0
-// The exact edge predicate of the triangle test (detail/expansion.hpp, detail/edge_side.hpp,
-// triangle.hpp) against exact rationals (Boost.Multiprecision over GMP): the error-free
-// transformations, expansion signs, the exact side, the filter's soundness and its
+// The exact edge predicate of the triangle test (detail/fixed_sum.hpp, detail/edge_side.hpp,
+// triangle.hpp) against exact rationals (Boost.Multiprecision over GMP): the fixed-point
+// sum, the exact side, the filter's soundness and its
 // constant, and the test's hit/miss decision, on random and planted near-degenerate
 // inputs from 2^-149 to 2^127.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "kdtrav/detail/edge_side.hpp"
 #include "kdtrav/triangle.hpp"
@@ -19,7 +22,6 @@ namespace kdtrav {
 namespace {
 
 using Q = boost::multiprecision::mpq_rational;
-using detail::ExactPair;
 
 Q q(double x) { return Q(x); }
 int sign(const Q& x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
@@ -33,17 +35,6 @@ Q exact_E(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
         D[i] = q(d[i]);
     }
     return D[0] * (A[1] * B[2] - A[2] * B[1]) + D[1] * (A[2] * B[0] - A[0] * B[2]) + D[2] * (A[0] * B[1] - A[1] * B[0]);
-}
-
-// Σ_x |d_x|·(|A_y·B_z| + |A_z·B_y|) in rationals, A = a − o, B = b − o.
-Q permanent(Vec3 o, Vec3 d, Vec3 a, Vec3 b) {
-    Q sum = 0;
-    for (int x = 0; x < 3; ++x) {
-        const int y = (x + 1) % 3, z = (x + 2) % 3;
-        const Q ay = q(a[y]) - q(o[y]), az = q(a[z]) - q(o[z]), by = q(b[y]) - q(o[y]), bz = q(b[z]) - q(o[z]);
-        sum += abs(q(d[x])) * (abs(ay * bz) + abs(az * by));
-    }
-    return sum;
 }
 
 // Whether the line o + t·d crosses the closed triangle transversally: the contract of
@@ -75,48 +66,62 @@ private:
     std::mt19937 rng_;
 };
 
-TEST(ExactArithmetic, TwoSumAndTwoProductAreExact) {
-    Random r(1);
+// Random triple products over the whole float range, subnormals included, with planted
+// cancellations (the negation of an earlier term, or it with one factor an ulp off), so
+// that sums are exactly zero or far below their terms: the sign is exact and the estimate
+// within 2^-51 of the sum.
+TEST(ExactArithmetic, FixedSumIsExact) {
+    Random r(2);
+    int zeros = 0, cancelled = 0;
     for (int i = 0; i < 20000; ++i) {
-        const double a = std::ldexp(static_cast<double>(r.unit()) + 1.0 / 3.0, r.integer(-400, 400));
-        const double b = std::ldexp(static_cast<double>(r.unit()) - 1.0 / 7.0, r.integer(-400, 400));
-        const ExactPair s = detail::two_sum(a, b), p = detail::two_product(a, b);
-        ASSERT_EQ(q(s.hi) + q(s.lo), q(a) + q(b)) << a << " + " << b;
-        ASSERT_EQ(s.hi, a + b);
-        ASSERT_EQ(q(p.hi) + q(p.lo), q(a) * q(b)) << a << " * " << b;
-        ASSERT_EQ(p.hi, a * b);
+        detail::FixedSum sum;
+        Q exact = 0, largest = 0;
+        std::vector<std::array<float, 3>> added;
+        const int n = r.integer(1, 18);
+        for (int k = 0; k < n; ++k) {
+            std::array<float, 3> f{r.value(-149, 127), r.value(-149, 127), r.value(-149, 127)};
+            if (!added.empty() && r.integer(0, 2) == 0) {
+                f = added[static_cast<std::size_t>(r.integer(0, static_cast<int>(added.size()) - 1))];
+                f[0] = -f[0];
+                if (r.integer(0, 1)) f[2] = std::nextafter(f[2], 0.0f);
+            }
+            added.push_back(f);
+            sum.add(f[0], f[1], f[2]);
+            const Q term = q(f[0]) * q(f[1]) * q(f[2]);
+            exact += term;
+            if (abs(term) > largest) largest = abs(term);
+        }
+        ASSERT_EQ(sum.sign(), sign(exact)) << "case " << i;
+        zeros += exact == 0;
+        cancelled += exact != 0 && abs(exact) * Q(1 << 20) < largest;
+        if (exact == 0) {
+            ASSERT_EQ(sum.estimate(), 0.0) << "case " << i;
+        } else {
+            ASSERT_LE(abs((q(sum.estimate()) - exact) / exact), Q(1) / Q(std::ldexp(1.0, 51))) << "case " << i;
+        }
     }
+    std::printf("FixedSum: %d exact zeros, %d sums below 2^-20 of their largest term\n", zeros, cancelled);
+    EXPECT_GT(zeros, 200);
+    EXPECT_GT(cancelled, 200);
 }
 
-TEST(ExactArithmetic, ExpansionSignAndEstimate) {
-    Random r(2);
-    int zeros = 0;
-    for (int i = 0; i < 5000; ++i) {
-        detail::Expansion<36> e;
-        Q sum = 0;
-        std::vector<double> added;
-        const int n = r.integer(1, 36);
-        for (int k = 0; k < n; ++k) {
-            double x;
-            // Planted cancellation: the negation of an earlier addend, or it plus a tiny part.
-            if (!added.empty() && r.integer(0, 2) == 0) {
-                const double prev = added[static_cast<std::size_t>(r.integer(0, static_cast<int>(added.size()) - 1))];
-                x = r.integer(0, 1) ? -prev : -prev + std::ldexp(1.0, r.integer(-450, -300));
-            } else {
-                x = std::ldexp(static_cast<double>(r.unit()), r.integer(-447, 384));
-            }
-            added.push_back(x);
-            e.add(x);
-            sum += q(x);
-        }
-        ASSERT_EQ(e.sign(), sign(sum)) << "case " << i;
-        zeros += sign(sum) == 0;
-        if (sum != 0) {
-            const Q rel = abs((q(e.estimate()) - sum) / sum);
-            ASSERT_LE(rel, Q(1) / Q(std::ldexp(1.0, 50))) << "case " << i;
-        }
-    }
-    EXPECT_GT(zeros, 50);  // the planted cancellations reach exact zeros
+// The extremes: the largest and smallest products, signs, carries across every word.
+TEST(ExactArithmetic, FixedSumExtremes) {
+    const float big = std::numeric_limits<float>::max(), tiny = std::numeric_limits<float>::denorm_min();
+    detail::FixedSum sum;
+    for (int k = 0; k < 18; ++k) sum.add(big, big, big);
+    sum.add(tiny, tiny, tiny);
+    EXPECT_EQ(sum.sign(), 1);
+    const Q top = q(big) * q(big) * q(big);
+    EXPECT_LE(abs(q(sum.estimate()) / (18 * top) - 1), Q(1) / Q(std::ldexp(1.0, 51)));
+    for (int k = 0; k < 18; ++k) sum.add(-big, big, big);
+    EXPECT_EQ(sum.sign(), 1);  // tiny^3 = 2^-447 is all that is left
+    EXPECT_EQ(sum.estimate(), std::ldexp(1.0, -447));
+    sum.add(-tiny, tiny, tiny);
+    EXPECT_EQ(sum.sign(), 0);
+    sum.add(-tiny, tiny, tiny);  // a borrow through all 27 words
+    EXPECT_EQ(sum.sign(), -1);
+    EXPECT_EQ(sum.estimate(), -std::ldexp(1.0, -447));
 }
 
 // Inputs for the edge predicate: random at a given scale, or planted near the ray's
@@ -166,10 +171,8 @@ TEST(EdgeSide, ExactSideMatchesRationals) {
             ASSERT_EQ(s.sign, sign(e)) << "scale 2^" << scale[0] << "..2^" << scale[1] << " case " << i;
             // Antisymmetric, as a predicate must be for watertightness.
             ASSERT_EQ(detail::exact_side(c.o, c.d, c.b, c.a).sign, -s.sign);
-            // The estimate (for the barycentrics) is within 2^-49 of the permanent
-            // Σ|d_x|(|A_y·B_z| + |A_z·B_y|): the double filter's accuracy; the expansions'
-            // is a few 2^-53 of |E|.
-            ASSERT_LE(abs(q(s.estimate) - e), permanent(c.o, c.d, c.a, c.b) / Q(std::ldexp(1.0, 49)));
+            // The estimate (for the barycentrics) is within 2^-51 of E, and 0 when E is.
+            ASSERT_LE(abs(q(s.estimate) - e), abs(e) / Q(std::ldexp(1.0, 51)));
             zeros += e == 0;
             ++total;
         }
@@ -217,17 +220,6 @@ TEST(EdgeSide, FloatExactSideIsExactWhenItSaysSo) {
     }
     std::printf("float_exact_side: %d of %d grid cases exact, %d random\n", grid_exact, grid, random_exact);
     EXPECT_GT(grid_exact, grid * 9 / 10);
-}
-
-// The double filter (exact differences): its factor covers γ(4)/(1 − u)^5, u = 2^-53.
-TEST(EdgeSide, DoubleFilterFactorCoversItsProof) {
-    const Q u = Q(1) / Q(std::ldexp(1.0, 53));
-    const Q one_minus_u5 = (1 - u) * (1 - u) * (1 - u) * (1 - u) * (1 - u);
-    EXPECT_GE(q(detail::kDoubleFilterFactor) * one_minus_u5, 4 * u / (1 - 4 * u));
-    // With inexact float differences, exact double ones: products of doubles round,
-    // γ(5)/(1 − u)^7.
-    const Q one_minus_u7 = one_minus_u5 * (1 - u) * (1 - u);
-    EXPECT_GE(q(detail::kDoubleFilterFactor5) * one_minus_u7, 5 * u / (1 - 5 * u));
 }
 
 // The zero certificate is sound: whenever it holds, the exact E is zero; and it holds

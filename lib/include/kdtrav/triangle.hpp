@@ -6,8 +6,8 @@
 //     E(v2, v1),  E(v0, v2),  E(v1, v0),   E(a, b) = d · ((a − o) × (b − o))
 // are all >= 0 or all <= 0 and not all zero; they are the scaled barycentrics of v0, v1,
 // v2 at the crossing point. detail/edge_side.hpp decides each sign exactly: in float in
-// Woop, Benthin and Wald's sheared frame with a proven error bound when it can, else in
-// double expansions. Since E(b, a) = −E(a, b) exactly, a ray through a shared edge or vertex
+// Woop, Benthin and Wald's sheared frame with a proven error bound when it can, else with
+// fixed-point integers. Since E(b, a) = −E(a, b) exactly, a ray through a shared edge or vertex
 // of a closed mesh hits at least one of the triangles sharing it (watertight), and
 // contacts on an edge or a vertex are hits. All three zero means the ray lies in the
 // triangle's plane or the triangle has zero area: a miss (the neighbours that are not
@@ -111,7 +111,7 @@ KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, co
 }
 
 // An edge on the exact path: its sign and, once known, a double estimate of its exact
-// value E (relative error a few 2^-53; exactly 0 when the value is 0).
+// value E (relative error below 2^-51; exactly 0 when the value is 0).
 struct EdgeValue {
     int sign = 0;
     double estimate = 0.0;
@@ -126,7 +126,7 @@ struct EdgeValue {
 //     at vertices are common in tests and scans of axis-aligned scenes; this spares them
 //     the third edge's estimate and most of the software double on a Cortex-M4F.
 //   - Otherwise t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz), with no cancellation in Σ E_i, from
-//     the estimates (the certain edges get theirs from exact_side here).
+//     the estimates (the edges without one get theirs from exact_side here).
 KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, const Vec3 (&v)[3], EdgeValue (&e)[3],
                                                 float tmin, float tmax, bool exact_path) {
     const int zeros = (e[0].sign == 0) + (e[1].sign == 0) + (e[2].sign == 0);
@@ -180,9 +180,11 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
         } else if (certainly_zero(p.dir, first - p.org, second - p.org) || vertex_on_ray(f) || vertex_on_ray(g)) {
             e[i].estimated = true;
         } else {
+            // The sign alone: most such triangles are missed; a hit asks for the estimate
+            // (estimated_hit), which an exact zero does not need.
             exact = true;
-            const ExactSide s = exact_side(p.org, p.dir, first, second);
-            e[i] = {s.sign, s.estimate, true};
+            e[i].sign = exact_side(p.org, p.dir, first, second, Want::sign).sign;
+            e[i].estimated = e[i].sign == 0;
         }
         positive += e[i].sign > 0;
         negative += e[i].sign < 0;

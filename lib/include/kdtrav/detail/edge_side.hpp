@@ -7,8 +7,9 @@
 //
 // Filtered (docs/robustness.md section 7): E is evaluated in float in a ray-aligned sheared
 // frame, with an error bound computed alongside from the magnitudes involved; the filter
-// decides when the float value exceeds it. Otherwise exact_side() computes E exactly
-// with expansions of doubles (after a double filter). The exact path is rare (rays within
+// decides when the float value exceeds it. Otherwise exact_side() computes E exactly,
+// in float when every step is exact, else in fixed-point integers (fixed_sum.hpp). The
+// exact path is rare (rays within
 // a small multiple of the rounding of an edge, or magnitudes beyond 2^60), and it is kept
 // out of line, so that its code and stack stay out of the hot loop.
 #pragma once
@@ -16,7 +17,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "kdtrav/detail/expansion.hpp"
+#include "kdtrav/detail/fixed_sum.hpp"
 #include "kdtrav/detail/inline.hpp"
 #include "kdtrav/limits.hpp"
 #include "kdtrav/vec3.hpp"
@@ -103,12 +104,12 @@ KDTRAV_INLINE constexpr FilteredLanes<F> filtered_side(const ShearedLanes<F>& a,
 }
 
 // A certificate of E(a, b) = 0 that needs no arithmetic: each of the six terms
-// ±d_x·A_y·B_z of the expansion has a factor that is exactly zero. A = fl(a − o) is zero
+// ±d_x·A_y·B_z of E has a factor that is exactly zero. A = fl(a − o) is zero
 // exactly when a = o (a difference of finite floats rounds to zero only when it is zero),
 // so the exact term is zero too. It covers the degenerate rays of axis-aligned geometry
 // (a ray lying in a floor plane, a ray along an axis onto a vertex) in float; the filter
-// cannot (its bound is positive), and the expansions would cost thousands of instructions
-// in software double on a Cortex-M4F.
+// cannot (its bound is positive), and the exact sum would cost hundreds of instructions
+// for each edge.
 KDTRAV_INLINE constexpr bool certainly_zero(const Vec3& d, const Vec3& A, const Vec3& B) {
     const auto zero = [](float f, float g, float h) { return f == 0.0f || g == 0.0f || h == 0.0f; };
     return zero(d[0], A[1], B[2]) && zero(d[0], A[2], B[1]) && zero(d[1], A[2], B[0]) && zero(d[1], A[0], B[2]) &&
@@ -134,9 +135,8 @@ KDTRAV_INLINE constexpr bool difference_is_exact(float x, float y) {
 // zero and the checks are themselves exact. Grid and dyadic geometry (rays aimed at the
 // vertices and edges of axis-aligned meshes, the cases that put E at exactly zero)
 // evaluates exactly, so its signs, zero included, cost a few dozen float and integer
-// operations, where the double filter and the expansions would run in software double on
-// a Cortex-M4F. (A product with m + n = 25 that still fits is sent on to the double
-// filter: the check is sufficient, not necessary.)
+// operations, a fraction of the fixed-point sum's. (A product with m + n = 25 that still
+// fits is sent on to the fixed-point sum: the check is sufficient, not necessary.)
 // (0 for a zero, whose products are exact whatever the other factor.)
 KDTRAV_INLINE constexpr int significant_bits(float x) {
     if (x == 0.0f) return 0;
@@ -213,94 +213,35 @@ KDTRAV_INLINE constexpr bool on_line(const Vec3& d, const Vec3& v, const Vec3& o
     return true;
 }
 
-// The exact E(a, b): its sign, and a double approximation (relative error a few 2^-53)
-// for the barycentrics. Each of its terms d_x·f·g is a product of three floats: f·g is
-// exact in double (48 bits), and two_product by the third gives an exact pair, so a sum
-// of such terms is an expansion whose exact value is E. Magnitudes stay in
-// [2^-447, 2^384], where every step is exact.
+// The exact E(a, b): its sign, and a double approximation (relative error below 2^-51)
+// for the barycentrics. E is a sum of products of three floats, added up exactly in a
+// FixedSum (fixed_sum.hpp):
 //   - When the differences a − o, b − o are exact in float (the common case; only the
-//     components E uses count, component_used), E is Σ_x d_x·(A_y·B_z − A_z·B_y) directly:
-//     in float when that is exact (float_exact_side), else by the double filter, else in
-//     12 doubles. A ray along an axis from a far origin (its along-axis differences
-//     absorb the vertices) stays on this path.
-//   - Otherwise E = Σ_x d_x·(a×b + b×o + o×a)_x, which needs no difference: 36 doubles.
+//     components E uses count, component_used), E = Σ_x d_x·(A_y·B_z − A_z·B_y): in float
+//     when that is exact (float_exact_side), else as 6 terms. A ray along an axis from a
+//     far origin (its along-axis differences absorb the vertices) stays on this path.
+//   - Otherwise E = Σ_x d_x·(a×b + b×o + o×a)_x, which needs no difference: 18 terms.
 struct ExactSide {
     int sign = 0;
-    double estimate = 0.0;
+    double estimate = 0.0;  // 0 with Want::sign
 };
 
-template <int N>
-constexpr void add_triple_product(Expansion<N>& e, float f, float g, float d) {
-    const ExactPair p = two_product(static_cast<double>(f) * static_cast<double>(g), static_cast<double>(d));
-    e.add(p.lo);
-    e.add(p.hi);
-}
+// What the caller needs: the sign alone (enough for a miss, the common outcome on the exact
+// path), or the estimate too, which costs as much again on a Cortex-M4F (software double).
+enum class Want { sign, estimate };
 
-template <int N, class Terms>
-constexpr ExactSide expand(const Vec3& d, Terms terms) {
-    Expansion<N> e;
+template <class Terms>
+constexpr ExactSide fixed_sum_side(const Vec3& d, Want want, Terms terms) {
+    FixedSum sum;
     for (int x = 0; x < 3; ++x) {
         const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
-        if (d[x] != 0.0f) terms(e, x, y, z);
+        if (d[x] != 0.0f) terms(sum, d[x], y, z);  // a zero component: its terms are zero
     }
-    return {e.sign(), e.estimate()};
+    return {sum.sign(), want == Want::estimate ? sum.estimate() : 0.0};
 }
 
-// A second filter, in double, for exact differences A = a − o, B = b − o: every product
-// A_y·B_z is exact in double, so E_double = Σ_x fl(d_x·fl(A_y·B_z − A_z·B_y)) has at most four
-// roundings per term (u = 2^-53; no underflow or overflow between 2^-447 and 2^384):
-// |E_double − E| <= γ(4)·P with the permanent P = Σ_x |d_x|·(|A_y·B_z| + |A_z·B_y|), and the
-// computed P and bound lose five roundings, so K = 4u·(1 + 2^-40) covers γ(4)/(1 − u)^5.
-// P = 0 means every term is zero: E = 0. Sign 2: undecided. About 30 double operations,
-// against a few hundred for the expansion (software double on a Cortex-M4F).
-inline constexpr double kDoubleFilterFactor = 0x1.0000000001p-51;
-
-// The same filter when the float differences are inexact but the double ones are exact
-// (the usual case: the exponents of a vertex and the origin within 29 of each other):
-// the products of two doubles round too, five roundings per term, covered by
-// K = 5u·(1 + 2^-40) (γ(5)/(1 − u)^7, the permanent's own seven). It spares such edges the
-// 36-double expansion, whose growth is quadratic.
-inline constexpr double kDoubleFilterFactor5 = 0x1.40000000014p-51;
-
-struct DoubleVec {
-    double e[3];
-};
-
-constexpr ExactSide double_filter(const Vec3& d, const DoubleVec& A, const DoubleVec& B, double factor) {
-    double value = 0.0, permanent = 0.0;
-    for (int x = 0; x < 3; ++x) {
-        if (d[x] == 0.0f) continue;  // an exactly zero term (its A, B components may be unused)
-        const int y = x == 2 ? 0 : x + 1, z = y == 2 ? 0 : y + 1;
-        const double p = A.e[y] * B.e[z];
-        const double q = A.e[z] * B.e[y];
-        const double dx = static_cast<double>(d[x]);
-        value += dx * (p - q);
-        permanent += (dx < 0.0 ? -dx : dx) * ((p < 0.0 ? -p : p) + (q < 0.0 ? -q : q));
-    }
-    if (permanent == 0.0) return {0, 0.0};
-    const double bound = factor * permanent;
-    if (value > bound) return {1, value};
-    if (value < -bound) return {-1, value};
-    return {2, 0.0};
-}
-
-constexpr DoubleVec to_double(const Vec3& v) {
-    return {{static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])}};
-}
-
-// v − o in double, and whether every component is exact (two-sum's error is zero).
-// (Only the components E uses need to be exact.)
-constexpr bool double_difference(const Vec3& d, const Vec3& v, const Vec3& o, DoubleVec& out) {
-    bool exact = true;
-    for (int i = 0; i < 3; ++i) {
-        const ExactPair s = two_sum(static_cast<double>(v[i]), -static_cast<double>(o[i]));
-        out.e[i] = s.hi;
-        exact = exact && (s.lo == 0.0 || !component_used(d, i));
-    }
-    return exact;
-}
-
-KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b) {
+KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b,
+                                           Want want = Want::estimate) {
     bool exact_differences = true;
     for (int i = 0; i < 3; ++i)
         exact_differences = exact_differences && (!component_used(d, i) ||
@@ -309,23 +250,18 @@ KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const V
         const Vec3 A = a - o, B = b - o;
         if (const FloatExactSide f = float_exact_side(d, A, B); f.exact)
             return {f.value > 0.0f ? 1 : (f.value < 0.0f ? -1 : 0), static_cast<double>(f.value)};
-        if (const ExactSide s = double_filter(d, to_double(A), to_double(B), kDoubleFilterFactor); s.sign != 2)
-            return s;
-        return expand<12>(d, [&](Expansion<12>& e, int x, int y, int z) {
-            add_triple_product(e, A[y], B[z], d[x]);
-            add_triple_product(e, -A[z], B[y], d[x]);
+        return fixed_sum_side(d, want, [&](FixedSum& sum, float dx, int y, int z) {
+            sum.add(dx, A[y], B[z]);
+            sum.add(-dx, A[z], B[y]);
         });
     }
-    DoubleVec A{}, B{};
-    if (double_difference(d, a, o, A) && double_difference(d, b, o, B))
-        if (const ExactSide s = double_filter(d, A, B, kDoubleFilterFactor5); s.sign != 2) return s;
-    return expand<36>(d, [&](Expansion<36>& e, int x, int y, int z) {
-        add_triple_product(e, a[y], b[z], d[x]);
-        add_triple_product(e, -a[z], b[y], d[x]);
-        add_triple_product(e, b[y], o[z], d[x]);
-        add_triple_product(e, -b[z], o[y], d[x]);
-        add_triple_product(e, o[y], a[z], d[x]);
-        add_triple_product(e, -o[z], a[y], d[x]);
+    return fixed_sum_side(d, want, [&](FixedSum& sum, float dx, int y, int z) {
+        sum.add(dx, a[y], b[z]);
+        sum.add(-dx, a[z], b[y]);
+        sum.add(dx, b[y], o[z]);
+        sum.add(-dx, b[z], o[y]);
+        sum.add(dx, o[y], a[z]);
+        sum.add(-dx, o[z], a[y]);
     });
 }
 
