@@ -85,14 +85,7 @@ for mesh in ("dragon", "bunny"):
 EOF_PY
             cat "$OUT/isa.md"
             if [ -n "${DOCS:-}" ]; then
-                python3 - "$DOCS" "$OUT/isa.md" <<'EOF_PY'
-import sys
-docs, table = sys.argv[1], open(sys.argv[2]).read()
-text = open(docs).read()
-begin, end = "<!-- isa:begin (bench/isa.sh) -->\n", "<!-- isa:end -->"
-i, j = text.index(begin) + len(begin), text.index(end)
-open(docs, "w").write(text[:i] + table + text[j:])
-EOF_PY
+                python3 "$(dirname "$0")/splice_docs.py" "$DOCS" "$OUT/isa.md" isa bench/isa.sh
             fi
             ;;
         *) echo "isa.sh: unknown stage $stage (bench table)" >&2; exit 2 ;;

@@ -100,14 +100,7 @@ with open(f"{out}/callgrind.txt") as f:
 EOF
             cat "$OUT/leafblocks.md"
             if [ -n "${DOCS:-}" ]; then
-                python3 - "$DOCS" "$OUT/leafblocks.md" <<'EOF'
-import sys
-docs, table = sys.argv[1], open(sys.argv[2]).read()
-text = open(docs).read()
-begin, end = "<!-- leafblocks:begin (bench/leafblocks.sh) -->\n", "<!-- leafblocks:end -->"
-i, j = text.index(begin) + len(begin), text.index(end)
-open(docs, "w").write(text[:i] + table + text[j:])
-EOF
+                python3 "$(dirname "$0")/splice_docs.py" "$DOCS" "$OUT/leafblocks.md" leafblocks bench/leafblocks.sh
             fi
             ;;
         *) echo "leafblocks.sh: unknown stage $stage (bench callgrind table)" >&2; exit 2 ;;
