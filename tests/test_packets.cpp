@@ -46,13 +46,56 @@ constexpr const char* query_label(Query q) { return q == Query::any_hit ? "any h
 
 template <class V>
 class Packets : public ::testing::Test {};
-using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16, EntryPacket4, EntryPacket8, EntryPacket16, OmniPacket4,
-                                     OmniPacket8, OmniPacket16>;
+using PacketTypes = ::testing::Types<Packet4, Packet8, Packet16, EntryPacket4, EntryPacket8, EntryPacket16,
+                                     ShaftPacket4, ShaftPacket8, ShaftPacket16, OmniPacket4, OmniPacket8, OmniPacket16>;
 TYPED_TEST_SUITE(Packets, PacketTypes, testkit::VariantTestName);
+
+// One lane's events, in order: the primitives it tests and the leaves with primitives it
+// visits (a shaft's lanes skip only empty leaves and the inner nodes above them).
+struct LaneTrace : NullObserver {
+    std::vector<std::uint32_t> tests, full_leaves;
+    void primitive_test(std::uint32_t prim) { tests.push_back(prim); }
+    void leaf(std::uint32_t index, const Node& node, float, float) {
+        if (node.reference_count() != 0) full_leaves.push_back(index);
+    }
+};
+
+// For variants whose lanes do not see exactly the single-ray events: each lane of each
+// packet, traced with its own observer, tests the same primitives in the same order and
+// visits the same leaves with primitives as its ray alone with recursive-direction.
+template <class V, Query Q>
+void expect_same_tests_in_order(const TestTree& t, std::span<const Ray> rays, const std::string& what) {
+    const auto packet = prepared<V>(t.tree());
+    const auto single = prepared<RecursiveDirection>(t.tree());
+    const TriangleIntersector intersector{std::span<const Triangle>(t.triangles)};
+    std::size_t mismatches = 0;
+    for (std::size_t first = 0; first + V::lanes <= rays.size(); first += V::lanes) {
+        const std::span<const Ray, V::lanes> lanes(rays.data() + first, V::lanes);
+        LaneTrace traces[V::lanes];
+        LaneTrace* observers[V::lanes];
+        for (std::uint32_t i = 0; i < V::lanes; ++i) observers[i] = &traces[i];
+        Hit hits[V::lanes];
+        detail::trace_lanes<Q, V::lanes, kMaxTreeDepth, V::walk>(packet.data.tree, lanes, intersector, observers,
+                                                                 detail::kAllLanes<V::lanes>,
+                                                                 std::span<Hit, V::lanes>(hits));
+        for (std::uint32_t i = 0; i < V::lanes; ++i) {
+            LaneTrace alone;
+            trace<RecursiveDirection, Q>(single.data, std::span<const Triangle>(t.triangles), lanes[i], alone);
+            if ((alone.tests == traces[i].tests && alone.full_leaves == traces[i].full_leaves) || ++mismatches > 5)
+                continue;
+            ADD_FAILURE() << what << ", " << query_label(Q) << ", ray " << first + i << " (lane " << i
+                          << "): " << traces[i].tests.size() << " tests in " << traces[i].full_leaves.size()
+                          << " leaves with primitives, alone " << alone.tests.size() << " in "
+                          << alone.full_leaves.size() << "\n  " << describe(lanes[i]);
+        }
+    }
+    EXPECT_EQ(mismatches, 0u) << what;
+}
 
 // Traces rays in consecutive packets of V::lanes (a short tail is left out) and each ray
 // alone with recursive-direction; every lane must agree bit for bit, and the packet's
-// events must add up to the single-ray ones. Returns the packets' work.
+// events must add up to the single-ray ones (for a shaft: the same tests, in the same
+// order, and no more steps). Returns the packets' work.
 template <class V, Query Q>
 PacketStats expect_lanes_agree(const TestTree& t, std::span<const Ray> rays, const std::string& what) {
     const auto packet = prepared<V>(t.tree());
@@ -73,9 +116,17 @@ PacketStats expect_lanes_agree(const TestTree& t, std::span<const Ray> rays, con
         }
     }
     EXPECT_EQ(mismatches, 0u) << what;
-    EXPECT_EQ(packet_work.inner_nodes, single_work.inner_nodes) << what << ", " << query_label(Q);
-    EXPECT_EQ(packet_work.leaves, single_work.leaves) << what << ", " << query_label(Q);
     EXPECT_EQ(packet_work.primitive_tests, single_work.primitive_tests) << what << ", " << query_label(Q);
+    if constexpr (V::single_ray_events) {
+        EXPECT_EQ(packet_work.inner_nodes, single_work.inner_nodes) << what << ", " << query_label(Q);
+        EXPECT_EQ(packet_work.leaves, single_work.leaves) << what << ", " << query_label(Q);
+    } else {
+        EXPECT_LE(packet_work.inner_nodes, single_work.inner_nodes) << what << ", " << query_label(Q);
+        EXPECT_LE(packet_work.leaves, single_work.leaves) << what << ", " << query_label(Q);
+        EXPECT_EQ(packet_work.leaves - packet_work.empty_leaves, single_work.leaves - single_work.empty_leaves)
+            << what << ", " << query_label(Q);
+        expect_same_tests_in_order<V, Q>(t, rays, what);
+    }
     EXPECT_LE(packet_work.stack_high_water, t.tree().depth) << what;
     return packet_work;
 }
@@ -169,7 +220,8 @@ TYPED_TEST(Packets, RepeatedRaysAndEveryOctantInOnePacket) {
 
 template <class V>
 class EntrySearch : public ::testing::Test {};
-using EntryTypes = ::testing::Types<EntryPacket4, EntryPacket8, EntryPacket16>;
+using EntryTypes =
+    ::testing::Types<EntryPacket4, EntryPacket8, EntryPacket16, ShaftPacket4, ShaftPacket8, ShaftPacket16>;
 TYPED_TEST_SUITE(EntrySearch, EntryTypes, testkit::VariantTestName);
 
 // The plain packet variant of the same width.
@@ -197,7 +249,9 @@ std::uint64_t expect_entry_exact(const TestTree& t, std::span<const Ray> rays, c
     expect_lanes_agree<V, Query::any_hit>(t, rays, what);
     const PacketStats plain = packet_work<PlainPacket<V>>(t, rays);
     EXPECT_EQ(plain.packet_skipped, 0u) << what;
-    EXPECT_EQ(entry.packet_classified + entry.packet_skipped, plain.packet_classified) << what;
+    if constexpr (V::single_ray_events) {
+        EXPECT_EQ(entry.packet_classified + entry.packet_skipped, plain.packet_classified) << what;
+    }
     EXPECT_LE(entry.lane_nodes_skipped, entry.inner_nodes) << what;
     EXPECT_LE(entry.lane_nodes_skipped, entry.packet_skipped * V::lanes) << what;
     EXPECT_GE(entry.lane_nodes_skipped, entry.packet_skipped) << what;  // a skipped node has a lane

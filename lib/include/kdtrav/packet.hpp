@@ -39,7 +39,9 @@ struct PacketStats : TraversalStats {
     std::uint64_t packet_classified = 0;
     std::uint64_t packet_skipped = 0;
     std::uint64_t lane_nodes_skipped = 0;
+    std::uint64_t probed = 0;  // nodes the shafts' searches probed (packet-shaft-W)
 
+    constexpr void shaft_probes(std::uint32_t nodes) { probed += nodes; }
     constexpr void packet_inner_node(std::uint32_t, detail::LaneMask lanes, bool skipped) {
         if (!skipped) {
             ++packet_classified;
@@ -53,6 +55,7 @@ struct PacketStats : TraversalStats {
         packet_classified += o.packet_classified;
         packet_skipped += o.packet_skipped;
         lane_nodes_skipped += o.lane_nodes_skipped;
+        probed += o.probed;
     }
 };
 

@@ -40,7 +40,8 @@ using Variants =
     VariantList<RecursiveDirection, BruteForce, Sequential, Pushdown, ShortStackRestart, ShortStackPushdown,
                 StackSpilling, RecursiveOrigin, RecursiveHavran, Branchless, Branchless2v, RecursiveDirection2v, Ropes,
                 RopeTrees, Backtrack, SparseBoxes, TreeletDirection, LeafblockDirection, Packet4, Packet8, Packet16,
-                EntryPacket4, EntryPacket8, EntryPacket16, OmniPacket4, OmniPacket8, OmniPacket16, Stream4, Stream8>;
+                EntryPacket4, EntryPacket8, EntryPacket16, ShaftPacket4, ShaftPacket8, ShaftPacket16, OmniPacket4,
+                OmniPacket8, OmniPacket16, Stream4, Stream8>;
 
 static_assert(
     []<Variant... Vs>(VariantList<Vs...>) { return (Variant<Vs> && ...); }(Variants{}),

@@ -92,10 +92,16 @@ struct PacketRays {
 // An observer that also wants the packet's own work: packet_inner_node(index, lanes,
 // skipped) once per inner node the packet enters, with the lanes that enter it; skipped
 // when the entry search stepped over it without classifying the lanes. The lanes' own
-// inner_node events are the single-ray ones either way.
+// inner_node events are the single-ray ones either way (packet-shaft-N: some of them).
 template <class O>
 concept PacketNodeObserver = requires(O& o, std::uint32_t index, LaneMask lanes, bool skipped) {
     o.packet_inner_node(index, lanes, skipped);
+};
+
+// And the nodes a shaft's search probed (packet-shaft-N), once per search.
+template <class O>
+concept ShaftProbeObserver = requires(O& o, std::uint32_t nodes) {
+    o.shaft_probes(nodes);
 };
 
 // An observer for one lane: it forwards the lane's events to the caller's observer, or
@@ -127,6 +133,10 @@ struct LaneObserver {
         if constexpr (PacketNodeObserver<Observer>)
             if (inner) inner->packet_inner_node(i, lanes, skipped);
     }
+    constexpr void shaft_probes(std::uint32_t nodes) {
+        if constexpr (ShaftProbeObserver<Observer>)
+            if (inner) inner->shaft_probes(nodes);
+    }
 
     constexpr bool leaf_allowed() { return !inner || inner->leaf_allowed(); }
     constexpr bool take_test() { return !inner || inner->take_test(); }
@@ -137,8 +147,9 @@ template <class O>
 inline constexpr bool is_budget_meter<LaneObserver<O>> = is_budget_meter<O>;
 
 // How a packet walks: split by octant (packet-N), the same from each octant group's entry
-// node (packet-entry-N), or all lanes together whatever their directions (packet-omni-N).
-enum class PacketWalk { octant_groups, entry_search, omnidirectional };
+// node (packet-entry-N) or from its shaft's (packet-shaft-N), or all lanes together
+// whatever their directions (packet-omni-N).
+enum class PacketWalk { octant_groups, entry_search, shaft, omnidirectional };
 
 // What an omnidirectional entry owes its reversed lanes (omni_step): they need the entry's
 // sibling after it, with the intervals their parent's classification gives them there.
@@ -368,6 +379,25 @@ constexpr PacketHull packet_hull(const PacketRays<Lanes>& rays, const LaneInterv
     return h;
 }
 
+// The least and the greatest of the active lanes' split distances at an inner node on an
+// axis where every lane's reciprocal is finite (h.bounded): the extremes of the four
+// products of the ends of s - o and of r (the bound above).
+struct DistanceRange {
+    float least, greatest;
+};
+
+KDTRAV_INLINE constexpr DistanceRange hull_distances(const PacketHull& h, const Node& node) {
+    const int a = node.axis();
+    const float x_lo = node.split() - h.org_hi[a], x_hi = node.split() - h.org_lo[a];
+    const float p[4] = {x_lo * h.inv_lo[a], x_lo * h.inv_hi[a], x_hi * h.inv_lo[a], x_hi * h.inv_hi[a]};
+    DistanceRange d{p[0], p[0]};
+    for (int k = 1; k < 4; ++k) {
+        d.least = p[k] < d.least ? p[k] : d.least;
+        d.greatest = p[k] > d.greatest ? p[k] : d.greatest;
+    }
+    return d;
+}
+
 // The entry node of an octant group whose active lanes have the root intervals t:
 // descends from the root while every lane certainly needs the same one child, calling
 // step_over(index) for each node it descends through.
@@ -382,19 +412,145 @@ KDTRAV_INLINE std::uint32_t entry_node(const TreeView& tree, const PacketRays<La
         if (node.is_leaf()) return index;
         const int a = node.axis();
         if (!h.bounded[a]) return index;
-        const float x_lo = node.split() - h.org_hi[a], x_hi = node.split() - h.org_lo[a];
-        const float p[4] = {x_lo * h.inv_lo[a], x_lo * h.inv_hi[a], x_hi * h.inv_lo[a], x_hi * h.inv_hi[a]};
-        float least = p[0], greatest = p[0];
-        for (int k = 1; k < 4; ++k) {
-            least = p[k] < least ? p[k] : least;
-            greatest = p[k] > greatest ? p[k] : greatest;
-        }
+        const auto [least, greatest] = hull_distances(h, node);
         const bool near_only = widen_split_distance(least).lo > h.t1_max;
         const bool far_only = h.t0_min > widen_split_distance(greatest).hi;
         if (!near_only && !far_only) return index;
         step_over(index);
         // The near child is the left one for a positive direction (cross_split).
         index = near_only != negative[a] ? index + 1 : node.right_child();
+    }
+}
+
+// SHAFTS (Reshetov, Soupikov and Hurley's MLRTA, 2005: deeper entry points; survey sections
+// 4.4 and 4.5). entry_node stops at the first node where some lane may need both children.
+// A shaft goes on below it when one of the two holds nothing any lane of it may reach but
+// empty leaves: then no lane tests a primitive there, and the packet walks the other side
+// only. docs/variants/packets.md ("Shafts") has the proof; in short:
+// - ShaftBounds bound the intervals of every active lane at a node (t0 no later than any
+//   lane's t0, t1 no earlier than any lane's t1). With the bounds of Lemma 2 on the lanes'
+//   widened split distances (lo <= lo_i, hi_i <= hi), a lane needing the near child has
+//   b.t0 <= t0_i <= hi_i <= hi, one needing the far child lo <= lo_i <= t1_i <= b.t1, and
+//   the lanes' child intervals lie in [b.t0, min(b.t1, hi)] and [max(b.t0, lo), b.t1]. On
+//   an axis with a non-finite reciprocal both children stay possible with the same bounds.
+//   So the nodes the shaft may need contain every node some lane visits.
+// - shaft_reaches_primitives walks the nodes the shaft may need in a subtree; when it finds
+//   no leaf with a reference there, every leaf a lane visits in that subtree is empty.
+// - Where the shaft needs one side only, the lanes' intervals in it are computed as the
+//   walk computes them (cross_split_lanes, the same floats); lanes whose interval there
+//   is empty needed only the other side, hold nothing to test and are done (a miss).
+// So every lane hands the intersector the same primitives in the same order as alone,
+// and gets the same hit, closest or any; it skips only empty leaves and the inner nodes
+// above them, so its events are a subset of the single-ray ones, with the same tests.
+
+// A leaf with no reference.
+constexpr bool is_empty_leaf(const Node& n) { return n.is_leaf() && n.reference_count() == 0; }
+
+// Bounds on the intervals of every active lane of a packet at one node.
+struct ShaftBounds {
+    float t0, t1;
+};
+
+// The children the shaft may need at an inner node (some lane may need them), with its
+// bounds in each.
+struct ShaftStep {
+    bool near, far;
+    ShaftBounds near_b, far_b;
+};
+
+KDTRAV_INLINE constexpr ShaftStep shaft_step(const PacketHull& h, const Node& node, const ShaftBounds& b) {
+    if (!h.bounded[node.axis()]) return {true, true, b, b};
+    const DistanceRange d = hull_distances(h, node);
+    const float lo = widen_split_distance(d.least).lo, hi = widen_split_distance(d.greatest).hi;
+    return {!(b.t0 > hi), !(lo > b.t1), {b.t0, hi < b.t1 ? hi : b.t1}, {lo > b.t0 ? lo : b.t0, b.t1}};
+}
+
+// The nodes a shaft's search may visit while probing subtrees (shaft_reaches_primitives),
+// per search: a bound on its cost; once spent, a probe answers yes (conservatively).
+inline constexpr std::uint32_t kShaftProbeBudget = 32;
+
+// Whether some lane of the shaft may visit a leaf with a reference in the subtree at
+// `index` (bounds b there): a depth-first walk of the nodes the shaft may need, near
+// child first, that stops at the first such leaf or when `budget` runs out (both: yes).
+// Pending nodes are far children of distinct ancestors: at most StackCapacity of them.
+template <std::uint32_t StackCapacity>
+KDTRAV_INLINE bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h, const bool negative[3],
+                                            std::uint32_t index, ShaftBounds b, std::uint32_t& budget) {
+    struct Pending {
+        std::uint32_t node;
+        ShaftBounds b;
+    };
+    Pending pending[StackCapacity];
+    std::uint32_t size = 0;
+    while (true) {
+        if (budget == 0) return true;
+        --budget;
+        const Node node = tree.nodes[index];
+        if (node.is_leaf()) {
+            if (!is_empty_leaf(node)) return true;
+            if (size == 0) return false;
+            --size;
+            index = pending[size].node;
+            b = pending[size].b;
+            continue;
+        }
+        const ShaftStep s = shaft_step(h, node, b);
+        const bool neg = negative[node.axis()];
+        const std::uint32_t near_child = neg ? node.right_child() : index + 1;
+        const std::uint32_t far_child = neg ? index + 1 : node.right_child();
+        if (s.near && s.far) pending[size++] = {far_child, s.far_b};
+        index = s.near ? near_child : far_child;
+        b = s.near ? s.near_b : s.far_b;
+    }
+}
+
+// No entry: no lane of the shaft can reach a leaf with a reference.
+inline constexpr std::uint32_t kNoEntry = ~std::uint32_t{0};
+
+// The shaft's entry node below `index`, where the active lanes have intervals t: descends
+// while the shaft certainly needs one child only (entry_node's test, the lanes' intervals
+// unchanged) or one side holds nothing but empty leaves for it (the lanes' intervals
+// clipped to the other, lanes left with none dropped from `active`), and stops at a node
+// where both sides may hold primitives for it, at a leaf with a reference, or with
+// kNoEntry. pass(index, lanes, clipped) for each node it descends through; probed(n) with
+// the nodes its probes visited.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Pass, class Probed>
+KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<Lanes>& rays, LaneIntervals<Lanes>& t,
+                                        LaneMask& active, const bool negative[3], std::uint32_t index, Pass&& pass,
+                                        Probed&& probed) {
+    const PacketHull h = packet_hull(rays, t, active);
+    ShaftBounds b{h.t0_min, h.t1_max};
+    std::uint32_t budget = kShaftProbeBudget;
+    const auto done = [&](std::uint32_t entry) {
+        probed(kShaftProbeBudget - budget);
+        return entry;
+    };
+    while (true) {
+        const Node node = tree.nodes[index];
+        if (node.is_leaf()) return done(is_empty_leaf(node) ? kNoEntry : index);
+        const ShaftStep s = shaft_step(h, node, b);
+        const bool neg = negative[node.axis()];
+        const std::uint32_t near_child = neg ? node.right_child() : index + 1;
+        const std::uint32_t far_child = neg ? index + 1 : node.right_child();
+        const bool clip = s.near && s.far;
+        bool near = s.near, far = s.far;
+        if (clip) {
+            near = shaft_reaches_primitives<StackCapacity>(tree, h, negative, near_child, s.near_b, budget);
+            far = shaft_reaches_primitives<StackCapacity>(tree, h, negative, far_child, s.far_b, budget);
+        }
+        if (near == far) return done(near ? index : kNoEntry);
+        pass(index, active, clip);
+        if (clip) {
+            const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+            if (near)
+                for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
+            else
+                for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
+            active = near ? c.near : c.far;
+            if (active == 0) return done(kNoEntry);
+        }
+        index = near ? near_child : far_child;
+        b = near ? s.near_b : s.far_b;
     }
 }
 
@@ -425,10 +581,11 @@ KDTRAV_INLINE void defer_sibling(const TreeView& tree, const PacketRays<Lanes>& 
 // about), with each lane's best hit in its context. With entry search the walk starts at
 // entry_node's node instead of the root. The packet-level events go to the observer of
 // the lowest lane of `needed`. `negative` is the octant group's direction signs (unused
-// by the omnidirectional walk, whose lanes have their own).
+// by the omnidirectional walk, whose lanes have their own). The walk starts at `start`
+// (a shaft's entry node, with the lanes' intervals t there) or at entry_node's node.
 template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
 void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* const* lanes,
-                 LaneIntervals<Lanes> t, LaneMask active, LaneMask needed) {
+                 LaneIntervals<Lanes> t, LaneMask active, LaneMask needed, std::uint32_t start = 0) {
     using Entry = PacketEntry<Lanes, Walk>;
     constexpr bool omni = Walk == PacketWalk::omnidirectional;
     FixedStack<Entry, StackCapacity> stack;
@@ -443,7 +600,7 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
     LaneMask lane_negative[3] = {};  // omnidirectional: the lanes with the sign bit, per axis
     if constexpr (omni)
         for (int a = 0; a < 3; ++a) lane_negative[a] = lane_bits(rays.negative[a]);
-    std::uint32_t index = 0;
+    std::uint32_t index = start;
     if constexpr (Walk == PacketWalk::entry_search)
         index = entry_node(tree, rays, t, active, negative, [&](std::uint32_t skipped) {
             for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(skipped); });
@@ -471,13 +628,29 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
                 const std::uint32_t left = index + 1, right = node.right_child();
                 const bool neg = negative[node.axis()];
                 const std::uint32_t near_child = neg ? right : left, far_child = neg ? left : right;
-                if (c.near == 0) {
+                LaneMask near = c.near, far = c.far;
+                if constexpr (Walk == PacketWalk::shaft)
+                    if (near != 0 && far != 0) {
+                        // An empty leaf holds nothing to test: the lanes needing the other
+                        // side go there alone (the argument of shaft_entry), those needing
+                        // both after the test the single-ray loop makes on popping the far
+                        // child (a best hit before its start drops it).
+                        if (is_empty_leaf(tree.nodes[near_child])) {
+                            for_each_lane(near & far, [&](std::uint32_t i) {
+                                if (c.far_t0[i] > lanes[i]->best.t) far &= ~(LaneMask{1} << i);
+                            });
+                            if (far != 0) near = 0;
+                        } else if (is_empty_leaf(tree.nodes[far_child])) {
+                            far = 0;
+                        }
+                    }
+                if (near == 0) {
                     index = far_child;
                     for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
-                    active = c.far;
+                    active = far;
                 } else {
-                    if (c.far != 0) {
-                        Entry e{far_child, c.far, {}, {}};
+                    if (far != 0) {
+                        Entry e{far_child, far, {}, {}};
                         for (std::uint32_t i = 0; i < Lanes; ++i) {
                             e.t.t0[i] = c.far_t0[i];
                             e.t.t1[i] = t.t1[i];
@@ -486,7 +659,7 @@ void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool
                     }
                     index = near_child;
                     for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
-                    active = c.near;
+                    active = near;
                 }
             }
             node = tree.nodes[index];
@@ -545,22 +718,22 @@ private:
           contexts{make_query<Q>(tree, rays[I], intersector, observers[I])...} {}
 };
 
-// Walks one group of a packet (an octant group, or every lane of an omnidirectional one). An
-// octant group of at most four lanes of a wider packet (the common case for incoherent
-// rays, which fall into up to eight octants) is gathered into a four-lane walk, so that its
-// classification costs four lanes instead of all of them; each lane's arithmetic is the
-// same at any width, so its answer and its events are too. An omnidirectional group is
-// every lane with a non-empty root interval, which is rarely four or fewer; not compiling
-// the gather for it keeps the wide walk's stack alone on the call chain (the firmware's
-// 16 KiB budget, docs/firmware.md).
+// Walks the lanes `group` of a packet from node `start`, where their intervals are t; map[i]
+// is lane i's context. An octant group of at most four lanes of a wider packet (the common
+// case for incoherent rays, which fall into up to eight octants, and for a shaft's blocks)
+// is gathered into a four-lane walk, so that its classification costs four lanes instead
+// of all of them; each lane's arithmetic is the same at any width, so its answer and its
+// events are too. An omnidirectional group is every lane with a non-empty root interval,
+// which is rarely four or fewer; not compiling the gather for it keeps the wide walk's
+// stack alone on the call chain (the firmware's 16 KiB budget, docs/firmware.md).
 template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
-void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
-                const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
+void walk_lanes(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& t,
+                const bool negative[3], Context* const* map, LaneMask group, LaneMask needed, std::uint32_t start) {
     if constexpr (Lanes > 4 && Walk != PacketWalk::omnidirectional) {
         if (std::popcount(group) <= 4) {
             PacketRays<4> narrow{};
-            LaneIntervals<4> t{{1.0f, 1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 0.0f}};  // unused lanes: empty
-            Context* map[4] = {};
+            LaneIntervals<4> nt{{1.0f, 1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 0.0f}};  // unused lanes: empty
+            Context* narrow_map[4] = {};
             LaneMask narrow_group = 0, narrow_needed = 0;
             std::uint32_t k = 0;
             for_each_lane(group, [&](std::uint32_t i) {
@@ -570,20 +743,76 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                     narrow.divisor[a][k] = rays.divisor[a][i];
                     narrow.negative[a][k] = rays.negative[a][i];
                 }
-                t.t0[k] = root.t0[i];
-                t.t1[k] = root.t1[i];
-                map[k] = contexts + i;
+                nt.t0[k] = t.t0[i];
+                nt.t1[k] = t.t1[i];
+                narrow_map[k] = map[i];
                 narrow_group |= LaneMask{1} << k;
                 narrow_needed |= ((needed >> i) & 1u) << k;
                 ++k;
             });
-            walk_packet<4, StackCapacity, Walk>(tree, narrow, negative, map, t, narrow_group, narrow_needed);
+            walk_packet<4, StackCapacity, Walk>(tree, narrow, negative, narrow_map, nt, narrow_group, narrow_needed,
+                                                start);
             return;
         }
     }
+    walk_packet<Lanes, StackCapacity, Walk>(tree, rays, negative, map, t, group, needed, start);
+}
+
+// ADAPTIVE TILING (survey section 4.5). A shaft of many rays stops high in the tree where
+// the geometry is complex: there both sides hold primitives for some of its rays. A
+// packet of more than four lanes is then split into blocks of four consecutive lanes (the
+// 2x2 pixel blocks of a tile in Z order, as `kdtrav bench --order tiles` makes them), and
+// each block's narrower shaft searches on from that node: a block that gets deeper walks
+// from its own entry, four lanes wide, or is done when it reaches no primitive; the
+// blocks that get no deeper walk on together. The blocks' searches change no lane's
+// decisions (shaft_entry), so neither does the split.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
+                const bool negative[3], Context* const* map, LaneMask group, LaneMask needed) {
+    auto& packet = map[std::countr_zero(needed)]->observer;
+    const auto pass = [&](std::uint32_t index, LaneMask lanes, bool clipped) {
+        for_each_lane(lanes, [&](std::uint32_t i) { map[i]->observer.inner_node(index); });
+        packet.packet_inner_node(index, lanes, !clipped);
+    };
+    const auto probed = [&](std::uint32_t nodes) { packet.shaft_probes(nodes); };
+    LaneIntervals<Lanes> t = root;
+    LaneMask whole = group;
+    const std::uint32_t entry = shaft_entry<Lanes, StackCapacity>(tree, rays, t, whole, negative, 0, pass, probed);
+    if (entry == kNoEntry) return;
+    if constexpr (Lanes > 4) {
+        if (!tree.nodes[entry].is_leaf()) {
+            for (std::uint32_t k = 0; k < Lanes; k += 4) {
+                const LaneMask block = whole & (LaneMask{0xF} << k);
+                if ((block & needed) == 0) {  // no lane of it is asked for
+                    whole &= ~block;
+                    continue;
+                }
+                LaneIntervals<Lanes> bt = t;
+                LaneMask lanes = block;
+                const std::uint32_t e =
+                    shaft_entry<Lanes, StackCapacity>(tree, rays, bt, lanes, negative, entry, pass, probed);
+                if (e == entry) continue;
+                whole &= ~block;
+                if (e != kNoEntry && (lanes & needed) != 0)
+                    walk_lanes<Lanes, StackCapacity, PacketWalk::shaft>(tree, rays, bt, negative, map, lanes,
+                                                                        lanes & needed, e);
+            }
+        }
+    }
+    if ((whole & needed) != 0)
+        walk_lanes<Lanes, StackCapacity, PacketWalk::shaft>(tree, rays, t, negative, map, whole, whole & needed, entry);
+}
+
+// Walks one group of a packet: an octant group, or every lane of an omnidirectional one.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
+void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
+                const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
     Context* map[Lanes];
     for (std::uint32_t i = 0; i < Lanes; ++i) map[i] = contexts + i;
-    walk_packet<Lanes, StackCapacity, Walk>(tree, rays, negative, map, root, group, needed);
+    if constexpr (Walk == PacketWalk::shaft)
+        walk_shaft<Lanes, StackCapacity>(tree, rays, root, negative, map, group, needed);
+    else
+        walk_lanes<Lanes, StackCapacity, Walk>(tree, rays, root, negative, map, group, needed, 0);
 }
 
 // Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
@@ -591,7 +820,7 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
 // walk of every lane (omnidirectional). Lane i reports its events to *lane_observers[i]
 // (none when null); hits[i] is its answer for every lane of `wanted` (other lanes keep a
 // miss or a partial answer). Entry search: each walk starts at its octant group's entry
-// node.
+// node; shafts: at its shaft's (walk_shaft).
 template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Intersector, class Observer>
 void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
                  Observer* const (&lane_observers)[Lanes], LaneMask wanted, std::span<Hit, Lanes> hits) {

@@ -17,6 +17,14 @@
 // lane's answer and events stay exactly recursive-direction's (detail/packet_traversal.hpp,
 // entry_node). Coherent packets (a pinhole camera's tiles) gain; others start at the root.
 //
+// packet-shaft-4, packet-shaft-8, packet-shaft-16: the same walk from each octant group's
+// shaft entry (survey sections 4.4 and 4.5, MLRTA's deeper entry points and adaptive
+// tiling): below entry_node's node the shaft also leaves out a side where its rays can
+// reach only empty leaves, and a packet of more than four lanes is split into blocks of
+// four where the geometry stops its shaft; each lane's answer stays recursive-direction's
+// and it tests the same primitives in the same order, but it skips some empty leaves and
+// the inner nodes above them (detail/packet_traversal.hpp, shaft_entry, walk_shaft).
+//
 // packet-omni-4, packet-omni-8, packet-omni-16: omnidirectional packets (survey section
 // 4.7, Reshetov 2006, Tsakok et al. 2008): every lane walks together, whatever its
 // direction, with no split by octant; each lane visits its children in its own
@@ -41,8 +49,13 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
     using typename detail::StackPreparation<StackCapacity>::Data;
 
     static constexpr std::uint32_t lanes = Lanes;
+    static constexpr detail::PacketWalk walk = Walk;
+    // Whether each lane's events are exactly its single-ray ones; a shaft's lanes skip
+    // some empty leaves and the inner nodes above them (their tests are the same).
+    static constexpr bool single_ray_events = Walk != detail::PacketWalk::shaft;
     static constexpr const char* name =
         Walk == detail::PacketWalk::entry_search      ? detail::NumberedName<"packet-entry", Lanes, 0>::value
+        : Walk == detail::PacketWalk::shaft           ? detail::NumberedName<"packet-shaft", Lanes, 0>::value
         : Walk == detail::PacketWalk::omnidirectional ? detail::NumberedName<"packet-omni", Lanes, 0>::value
                                                       : detail::NumberedName<"packet", Lanes, 0>::value;
 
@@ -76,6 +89,9 @@ using Packet16 = PacketT<16>;
 using EntryPacket4 = PacketT<4, kMaxTreeDepth, detail::PacketWalk::entry_search>;
 using EntryPacket8 = PacketT<8, kMaxTreeDepth, detail::PacketWalk::entry_search>;
 using EntryPacket16 = PacketT<16, kMaxTreeDepth, detail::PacketWalk::entry_search>;
+using ShaftPacket4 = PacketT<4, kMaxTreeDepth, detail::PacketWalk::shaft>;
+using ShaftPacket8 = PacketT<8, kMaxTreeDepth, detail::PacketWalk::shaft>;
+using ShaftPacket16 = PacketT<16, kMaxTreeDepth, detail::PacketWalk::shaft>;
 using OmniPacket4 = PacketT<4, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
 using OmniPacket8 = PacketT<8, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
 using OmniPacket16 = PacketT<16, kMaxTreeDepth, detail::PacketWalk::omnidirectional>;
