@@ -4,7 +4,8 @@
 # bunny and the default scene, primary rays (in tile order, so that packets are coherent),
 # shadow rays (one per primary hit, to a point light; timed closest-hit and any-hit) and
 # random rays, each set in one `kdtrav bench` process that times recursive-direction,
-# packet-4/8/16, packet-entry-4/8/16 (entry-point search), Embree's rtcIntersect1 and
+# packet-4/8/16, packet-entry-4/8/16 (entry-point search), on primary and shadow rays
+# packet-shaft-4/8/16 (shafts and adaptive tiling), Embree's rtcIntersect1 and
 # rtcIntersect4/8/16 (rtcOccluded for any-hit), and on random rays also stream-8 and
 # packet-omni-4/8/16 (omnidirectional packets, against kdtrav's best single-ray variants),
 # on the same rays in the same order. Then bench/packet_tables.js makes the tables and a
@@ -60,6 +61,13 @@ rays_of() {
         random) echo "--rays random --count $([ "$2" = dragon ] && echo "$DRAGON_RANDOM_RAYS" || echo "$RANDOM_RAYS")" ;;
     esac
 }
+# Shafts are for pinhole primary rays and point-light shadow rays.
+shaft_of() {
+    case $1 in
+        random) ;;
+        *) echo "--shaft" ;;
+    esac
+}
 # The variants timed besides packet-N and packet-entry-N: the reference, and on random rays
 # (the incoherent case omnidirectional packets are for) kdtrav's best single-ray variants
 # and packet-omni-N.
@@ -84,9 +92,9 @@ stage_bench() {
     [ -x "$kdtrav" ] || { echo "packets.sh: $kdtrav not found (build with -DKDTRAV_TOOLS=ON)" >&2; exit 1; }
     for s in "${scenes[@]}"; do
         for r in "${sets[@]}"; do
-            # shellcheck disable=SC2046 # rays_of's words are separate options
+            # shellcheck disable=SC2046 # rays_of's and shaft_of's words are separate options
             run "$kdtrav" bench "$(mesh_of "$s")" $(rays_of "$r" "$s") --variant "$(variants_of "$r")" \
-                --packets 4,8,16 --entry --peer embree --repeat "$REPEAT" --json >"$OUT/packets-$s-$r.json" \
+                --packets 4,8,16 --entry $(shaft_of "$r") --peer embree --repeat "$REPEAT" --json >"$OUT/packets-$s-$r.json" \
                 2>"$OUT/packets-$s-$r.txt"
         done
     done

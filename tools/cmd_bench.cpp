@@ -88,7 +88,7 @@ struct PerRay {
     std::uint64_t steps_max = 0, step_bound = 0;
     // Packet variants: packets traced, inner nodes their walks classified and those the
     // entry search stepped over (PacketStats), and the lane steps of the latter.
-    std::uint64_t packets = 0, packet_classified = 0, packet_skipped = 0, lane_skipped = 0, lane_inner = 0;
+    std::uint64_t packets = 0, packet_classified = 0, packet_skipped = 0, lane_skipped = 0, lane_inner = 0, probed = 0;
 };
 
 // How a result compares with the reference (the first variant's closest hits).
@@ -250,6 +250,7 @@ void bench_variant(const support::BuiltScene& scene, std::span<const Ray> rays, 
                 p.packet_classified = total.packet_classified;
                 p.packet_skipped = total.packet_skipped;
                 p.lane_skipped = total.lane_nodes_skipped;
+                p.probed = total.probed;
                 p.lane_inner = total.inner_nodes;
             }
             run.per_ray = p;
@@ -364,19 +365,19 @@ double share(double part, double whole) { return whole > 0 ? 100.0 * part / whol
 // search of packet-entry-W skipped, as a share of the inner nodes it enters.
 void print_packet_work(std::ostream& out, const std::vector<QueryRun>& runs) {
     Table t({"per packet (untimed pass)", "query", "packets", "classified", "skipped", "skipped %",
-             "lane steps skipped %"});
+             "lane steps skipped %", "probed"});
     for (const QueryRun& r : runs) {
         if (!r.per_ray || r.per_ray->packets == 0) continue;
         const PerRay& p = *r.per_ray;
         const double n = double(p.packets), entered = double(p.packet_classified + p.packet_skipped);
         t.add_row({r.who, query_name(r.query), count(p.packets), fixed(p.packet_classified / n, 2),
                    fixed(p.packet_skipped / n, 2), fixed(share(double(p.packet_skipped), entered), 2),
-                   fixed(share(double(p.lane_skipped), double(p.lane_inner)), 2)});
+                   fixed(share(double(p.lane_skipped), double(p.lane_inner)), 2), fixed(p.probed / n, 2)});
     }
     t.print(out);
     out << "  classified: inner nodes a packet's walks classify, all lanes at once; skipped: those the entry\n"
            "  search steps over (packet-entry-W); skipped % of the inner nodes entered; lane steps: the lanes'\n"
-           "  inner-node steps (the single-ray ones) the entry search covers\n\n";
+           "  inner-node steps the entry search covers; probed: nodes a shaft's searches probed (packet-shaft-W)\n\n";
 }
 
 void print_tables(std::ostream& out, const support::Mesh& mesh, const Rays& rays, int repeat, unsigned threads,
@@ -498,6 +499,7 @@ void print_json(std::ostream& out, const support::Mesh& mesh, const Rays& rays, 
                 j.key("per_packet").begin_object().field("packets", p.packets);
                 j.field("classified_nodes", p.packet_classified).field("skipped_nodes", p.packet_skipped);
                 j.field("lane_inner_nodes", p.lane_inner).field("lane_inner_nodes_skipped", p.lane_skipped);
+                j.field("probed_nodes", p.probed);
                 j.end_object();
             }
         }
@@ -530,6 +532,7 @@ int cmd_bench(const std::vector<std::string>& args) {
          packets_option("also time the packet variants of these widths (a comma list: --packets 4,8,16); with "
                         "--peer, Embree's rtcIntersectN of each width too"),
          {"--entry", "", "", "with --packets: also time packet-entry-W (entry-point search) of each width"},
+         {"--shaft", "", "", "with --packets: also time packet-shaft-W (shafts, adaptive tiling) of each width"},
          {"--repeat", "", "K", "timed runs of each build and pass; the median is reported (default 5)"},
          threads_option(),
          isa_option(true),
@@ -562,6 +565,13 @@ int cmd_bench(const std::vector<std::string>& args) {
         if (widths.empty()) throw UsageError("--entry needs --packets (the widths of packet-entry-W)");
         for (const int w : widths) {
             packet_variants.push_back("packet-entry-" + std::to_string(w));
+            require_variant(packet_variants.back());
+        }
+    }
+    if (parsed.flag("--shaft")) {
+        if (widths.empty()) throw UsageError("--shaft needs --packets (the widths of packet-shaft-W)");
+        for (const int w : widths) {
+            packet_variants.push_back("packet-shaft-" + std::to_string(w));
             require_variant(packet_variants.back());
         }
     }
