@@ -10,6 +10,15 @@
 #define KDTRAV_INLINE inline
 #endif
 
+// KDTRAV_NOINLINE keeps a function with a large frame out of its callers, so that two
+// calls of it in one caller do not add up their frames on the call stack (the firmware's
+// stack budget, docs/firmware.md).
+#if defined(__GNUC__) || defined(__clang__)
+#define KDTRAV_NOINLINE [[gnu::noinline]]
+#else
+#define KDTRAV_NOINLINE
+#endif
+
 namespace kdtrav::detail {
 
 // A read prefetch hint; no effect where the compiler has no such builtin.

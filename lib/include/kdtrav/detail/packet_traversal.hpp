@@ -584,8 +584,9 @@ KDTRAV_INLINE void defer_sibling(const TreeView& tree, const PacketRays<Lanes>& 
 // by the omnidirectional walk, whose lanes have their own). The walk starts at `start`
 // (a shaft's entry node, with the lanes' intervals t there) or at entry_node's node.
 template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
-void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3], Context* const* lanes,
-                 LaneIntervals<Lanes> t, LaneMask active, LaneMask needed, std::uint32_t start = 0) {
+KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3],
+                                 Context* const* lanes, LaneIntervals<Lanes> t, LaneMask active, LaneMask needed,
+                                 std::uint32_t start = 0) {
     using Entry = PacketEntry<Lanes, Walk>;
     constexpr bool omni = Walk == PacketWalk::omnidirectional;
     FixedStack<Entry, StackCapacity> stack;
