@@ -472,10 +472,11 @@ inline constexpr std::uint32_t kShaftProbeBudget = 32;
 // Whether some lane of the shaft may visit a leaf with a reference in the subtree at
 // `index` (bounds b there): a depth-first walk of the nodes the shaft may need, near
 // child first, that stops at the first such leaf or when `budget` runs out (both: yes).
-// Pending nodes are far children of distinct ancestors: at most StackCapacity of them.
+// Pending nodes are far children of distinct ancestors: at most StackCapacity of them
+// (12 bytes each; not inlined, so that the four calls of a search share one such array).
 template <std::uint32_t StackCapacity>
-KDTRAV_INLINE bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h, const bool negative[3],
-                                            std::uint32_t index, ShaftBounds b, std::uint32_t& budget) {
+KDTRAV_NOINLINE bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h, const bool negative[3],
+                                              std::uint32_t index, ShaftBounds b, std::uint32_t& budget) {
     struct Pending {
         std::uint32_t node;
         ShaftBounds b;
