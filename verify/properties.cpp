@@ -254,14 +254,14 @@ struct RayContext::Memo {
 struct RunRecord {
     struct QueryPart {
         explicit QueryPart(const QueryRecord& q)
-            : hit(q.hit), leaves(q.leaves), tested(q.tested), inner_nodes(q.stats.inner_nodes) {}
+            : hit(q.hit), leaves(q.leaves), left_out(q.left_out), tested(q.tested), inner_nodes(q.stats.inner_nodes) {}
         Hit hit;
-        std::vector<std::uint32_t> leaves;
+        std::vector<std::uint32_t> leaves, left_out;
         TestedPrimitives tested;
         std::uint64_t inner_nodes;
         bool same(const QueryRecord& q) const {
             return same_hit(hit, q.hit) && inner_nodes == q.stats.inner_nodes && leaves == q.leaves &&
-                   tested == q.tested;
+                   left_out == q.left_out && tested == q.tested;
         }
     };
     RunRecord(const VariantRun& run, PropertyMask m, Tally t)
@@ -370,6 +370,17 @@ struct Judge {
         if (q.leaves.empty() && q.stats.inner_nodes == 0 && tests_everything(q)) return;
         std::vector<const ParamInterval*> have;
         std::vector<std::uint32_t> leaves = q.leaves;
+        // A shaft may leave out leaves with nothing to test: their cells count, if the
+        // tree says they are empty.
+        for (const std::uint32_t leaf : q.left_out) {
+            if (leaf >= tree.tree().nodes.size() || !tree.tree().nodes[leaf].is_leaf() ||
+                tree.tree().nodes[leaf].reference_count() != 0) {
+                tally.violate(Property::SC, run.name,
+                              where(query) + ": left out node " + std::to_string(leaf) + ", not an empty leaf");
+                return;
+            }
+            leaves.push_back(leaf);
+        }
         std::sort(leaves.begin(), leaves.end());
         leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
         for (const std::uint32_t leaf : leaves) {

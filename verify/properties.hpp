@@ -110,8 +110,9 @@ std::vector<TestedPrimitives::Run> tested_set(std::initializer_list<const Tested
 // What one traversal did.
 struct QueryRecord {
     Hit hit;
-    std::vector<std::uint32_t> leaves;  // leaf node indices, in visiting order
-    TestedPrimitives tested;            // primitives handed to the intersector
+    std::vector<std::uint32_t> leaves;    // leaf node indices, in visiting order
+    std::vector<std::uint32_t> left_out;  // empty leaves a shaft left out (packet-shaft-N)
+    TestedPrimitives tested;              // primitives handed to the intersector
     TraversalStats stats;
     bool aborted = false;  // the step guard fired: the traversal was not ending
 };
@@ -141,6 +142,9 @@ public:
         record_.leaves.push_back(index);
         guard();
     }
+    // An empty leaf the ray's shaft left out (packet-shaft-N, LeftOutLeafObserver): not a
+    // step; SC counts its cell if the leaf is empty.
+    void left_out_leaf(std::uint32_t index, const Node&) { record_.left_out.push_back(index); }
     void primitive_test(std::uint32_t prim) {
         record_.stats.primitive_test(prim);
         record_.tested.push(prim);

@@ -104,6 +104,16 @@ concept ShaftProbeObserver = requires(O& o, std::uint32_t nodes) {
     o.shaft_probes(nodes);
 };
 
+// And the empty leaves a shaft left out for a lane (packet-shaft-N): leaves the lane's
+// single-ray traversal may enter in a side the shaft skips, because no lane of it can
+// reach a reference there. They are not steps (the lane does not enter them), so they
+// reach only the observers that ask; the verifier counts their cells toward segment
+// coverage (SC), so that what the shaft skips is checked against the exact segment too.
+template <class O>
+concept LeftOutLeafObserver = requires(O& o, std::uint32_t index, const Node& node) {
+    o.left_out_leaf(index, node);
+};
+
 // An observer for one lane: it forwards the lane's events to the caller's observer, or
 // drops them (inner == nullptr). A bounded query's meter (budget.hpp) is forwarded too, so
 // a lane traced with one sees its budget exactly as a single-ray query does.
@@ -136,6 +146,12 @@ struct LaneObserver {
     constexpr void shaft_probes(std::uint32_t nodes) {
         if constexpr (ShaftProbeObserver<Observer>)
             if (inner) inner->shaft_probes(nodes);
+    }
+    // Whether left_out_leaf reaches anyone: the shaft finds the leaves again only then.
+    static constexpr bool reports_left_out = LeftOutLeafObserver<Observer>;
+    constexpr void left_out_leaf(std::uint32_t i, const Node& n) {
+        if constexpr (reports_left_out)
+            if (inner) inner->left_out_leaf(i, n);
     }
 
     constexpr bool leaf_allowed() { return !inner || inner->leaf_allowed(); }
@@ -469,14 +485,22 @@ KDTRAV_INLINE constexpr ShaftStep shaft_step(const PacketHull& h, const Node& no
 // per search: a bound on its cost; once spent, a probe answers yes (conservatively).
 inline constexpr std::uint32_t kShaftProbeBudget = 32;
 
+// What a probe does with the empty leaves it reaches: nothing (a search), or report them
+// (the walk again of a side the search left out, for observers that ask).
+struct IgnoreEmptyLeaves {
+    constexpr void operator()(std::uint32_t, const Node&) const {}
+};
+
 // Whether some lane of the shaft may visit a leaf with a reference in the subtree at
 // `index` (bounds b there): a depth-first walk of the nodes the shaft may need, near
-// child first, that stops at the first such leaf or when `budget` runs out (both: yes).
+// child first, that stops at the first such leaf or when `budget` runs out (both: yes),
+// calling on_empty(leaf, node) for each empty leaf on the way.
 // Pending nodes are far children of distinct ancestors: at most StackCapacity of them
 // (12 bytes each; not inlined, so that the four calls of a search share one such array).
-template <std::uint32_t StackCapacity>
+template <std::uint32_t StackCapacity, class OnEmpty = IgnoreEmptyLeaves>
 KDTRAV_NOINLINE bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h, const bool negative[3],
-                                              std::uint32_t index, ShaftBounds b, std::uint32_t& budget) {
+                                              std::uint32_t index, ShaftBounds b, std::uint32_t& budget,
+                                              OnEmpty on_empty = {}) {
     struct Pending {
         std::uint32_t node;
         ShaftBounds b;
@@ -489,6 +513,7 @@ KDTRAV_NOINLINE bool shaft_reaches_primitives(const TreeView& tree, const Packet
         const Node node = tree.nodes[index];
         if (node.is_leaf()) {
             if (!is_empty_leaf(node)) return true;
+            on_empty(index, node);
             if (size == 0) return false;
             --size;
             index = pending[size].node;
@@ -514,11 +539,13 @@ inline constexpr std::uint32_t kNoEntry = ~std::uint32_t{0};
 // clipped to the other, lanes left with none dropped from `active`), and stops at a node
 // where both sides may hold primitives for it, at a leaf with a reference, or with
 // kNoEntry. pass(index, lanes, clipped) for each node it descends through; probed(n) with
-// the nodes its probes visited.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Pass, class Probed>
+// the nodes its probes visited; with Report, left_out(leaf, node, lanes) for each empty
+// leaf of a side it leaves out, with the lanes whose interval there is not empty (a
+// superset of the leaves each of them would enter: Lemma 3), and for an empty entry leaf.
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool Report, class Pass, class Probed, class LeftOut>
 KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<Lanes>& rays, LaneIntervals<Lanes>& t,
                                         LaneMask& active, const bool negative[3], std::uint32_t index, Pass&& pass,
-                                        Probed&& probed) {
+                                        Probed&& probed, LeftOut&& left_out) {
     const PacketHull h = packet_hull(rays, t, active);
     ShaftBounds b{h.t0_min, h.t1_max};
     std::uint32_t budget = kShaftProbeBudget;
@@ -526,9 +553,23 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
         probed(kShaftProbeBudget - budget);
         return entry;
     };
+    // The probe found only empty leaves below `side`: the same walk again finds them (within
+    // a whole budget, as the probe had at most that).
+    const auto leave_out = [&](std::uint32_t side, const ShaftBounds& sb, LaneMask lanes) {
+        if constexpr (Report) {
+            std::uint32_t again = kShaftProbeBudget;
+            shaft_reaches_primitives<StackCapacity>(
+                tree, h, negative, side, sb, again,
+                [&](std::uint32_t leaf, const Node& n) { left_out(leaf, n, lanes); });
+        }
+    };
     while (true) {
         const Node node = tree.nodes[index];
-        if (node.is_leaf()) return done(is_empty_leaf(node) ? kNoEntry : index);
+        if (node.is_leaf()) {
+            if (!is_empty_leaf(node)) return done(index);
+            if constexpr (Report) left_out(index, node, active);
+            return done(kNoEntry);
+        }
         const ShaftStep s = shaft_step(h, node, b);
         const bool neg = negative[node.axis()];
         const std::uint32_t near_child = neg ? node.right_child() : index + 1;
@@ -539,10 +580,16 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
             near = shaft_reaches_primitives<StackCapacity>(tree, h, negative, near_child, s.near_b, budget);
             far = shaft_reaches_primitives<StackCapacity>(tree, h, negative, far_child, s.far_b, budget);
         }
-        if (near == far) return done(near ? index : kNoEntry);
-        pass(index, active, clip);
-        if (clip) {
+        if (near && far) return done(index);
+        if (!clip) {
+            if (!near && !far) return done(kNoEntry);
+            pass(index, active, false);
+        } else {
             const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+            if (!near) leave_out(near_child, s.near_b, c.near);
+            if (!far) leave_out(far_child, s.far_b, c.far);
+            if (!near && !far) return done(kNoEntry);
+            pass(index, active, true);
             if (near)
                 for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
             else
@@ -636,13 +683,23 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
                         // An empty leaf holds nothing to test: the lanes needing the other
                         // side go there alone (the argument of shaft_entry), those needing
                         // both after the test the single-ray loop makes on popping the far
-                        // child (a best hit before its start drops it).
+                        // child (a best hit before its start drops it). The lanes that
+                        // needed the leaf hear of it (left_out_leaf).
+                        const auto leave_out = [&](std::uint32_t leaf, LaneMask needing) {
+                            for_each_lane(needing, [&](std::uint32_t i) {
+                                lanes[i]->observer.left_out_leaf(leaf, tree.nodes[leaf]);
+                            });
+                        };
                         if (is_empty_leaf(tree.nodes[near_child])) {
                             for_each_lane(near & far, [&](std::uint32_t i) {
                                 if (c.far_t0[i] > lanes[i]->best.t) far &= ~(LaneMask{1} << i);
                             });
-                            if (far != 0) near = 0;
+                            if (far != 0) {
+                                leave_out(near_child, near);
+                                near = 0;
+                            }
                         } else if (is_empty_leaf(tree.nodes[far_child])) {
+                            leave_out(far_child, far);
                             far = 0;
                         }
                     }
@@ -777,9 +834,14 @@ void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
         packet.packet_inner_node(index, lanes, !clipped);
     };
     const auto probed = [&](std::uint32_t nodes) { packet.shaft_probes(nodes); };
+    constexpr bool report = std::remove_reference_t<decltype(map[0]->observer)>::reports_left_out;
+    const auto left_out = [&](std::uint32_t leaf, const Node& node, LaneMask lanes) {
+        for_each_lane(lanes, [&](std::uint32_t i) { map[i]->observer.left_out_leaf(leaf, node); });
+    };
     LaneIntervals<Lanes> t = root;
     LaneMask whole = group;
-    const std::uint32_t entry = shaft_entry<Lanes, StackCapacity>(tree, rays, t, whole, negative, 0, pass, probed);
+    const std::uint32_t entry =
+        shaft_entry<Lanes, StackCapacity, report>(tree, rays, t, whole, negative, 0, pass, probed, left_out);
     if (entry == kNoEntry) return;
     if constexpr (Lanes > 4) {
         if (!tree.nodes[entry].is_leaf()) {
@@ -791,8 +853,8 @@ void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                 }
                 LaneIntervals<Lanes> bt = t;
                 LaneMask lanes = block;
-                const std::uint32_t e =
-                    shaft_entry<Lanes, StackCapacity>(tree, rays, bt, lanes, negative, entry, pass, probed);
+                const std::uint32_t e = shaft_entry<Lanes, StackCapacity, report>(tree, rays, bt, lanes, negative,
+                                                                                  entry, pass, probed, left_out);
                 if (e == entry) continue;
                 whole &= ~block;
                 if (e != kNoEntry && (lanes & needed) != 0)
