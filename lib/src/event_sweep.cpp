@@ -206,10 +206,17 @@ constexpr std::uint64_t group_slots(std::uint64_t c) { return (3 * 4 * group_cap
 
 constexpr std::uint64_t straddler_slots(std::uint64_t s) { return (sizeof(Straddler) * s + 7) / 8; }
 
+// A plane that cuts off empty space (one closed child touches no triangle) leaves every
+// triangle to the other child, wholly inside it: nothing is clipped, and that child's
+// events are the parent's, in the same order.
+bool cuts_off_empty_space(const SplitCandidate& split) { return split.left_count == 0 || split.right_count == 0; }
+
 // Slots below a block that a split of it takes at most, from the closed-cell counts
 // (which bound the counts after clipping): the left child's block, one axis of the right
 // child's fresh events and, below them, the straddlers, the triangles counted on both sides.
+// None where the split cuts off empty space: the parent's block becomes the child's.
 std::uint64_t split_slots(const PendingNode& node, const SplitCandidate& split) {
+    if (cuts_off_empty_space(split)) return 0;
     const std::uint64_t straddlers = std::uint64_t{split.left_count} + split.right_count - node.count;
     return 6 * std::uint64_t{split.left_count} + 2 * straddlers + straddler_slots(straddlers);
 }
@@ -309,6 +316,10 @@ void EventSweep::write_references(const PendingNode& node, std::uint32_t* out) c
 // and its fresh events, sorted below the left block, merged in from the back.
 ChildLayout EventSweep::divide(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                                const Box& right_cell) {
+    // The stack's layout without moving an event: the empty child's block is empty and
+    // lies at the parent's block's end (right child) or start (left child).
+    if (split.left_count == 0) return {0, node.count, node.base, node.base};
+    if (split.right_count == 0) return {node.count, 0, node.base, node.base + 6 * node.count};
     straddlers_ = reinterpret_cast<Straddler*>(pool_ + node.base - split_slots(node, split));
     const Division d = classify(node, split, left_cell, right_cell);
     const std::uint32_t right_events = 2 * (d.right_only + d.right_straddlers);
@@ -399,8 +410,10 @@ EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCa
     }
     for (const Event* e = at; e < after; ++e) side_[e->triangle()] = kBoth;
     // The straddlers first, with their triangles prefetched (they lie anywhere in the
-    // caller's array), then their clipping.
-    for (const Event* e = events; e < after; ++e) {
+    // caller's array), then their clipping. The split's counts say how many there are,
+    // so the search stops at the last one's start.
+    const std::uint32_t straddlers = split.left_count + split.right_count - node.count;
+    for (const Event* e = events; e < after && d.straddlers < straddlers; ++e) {
         const std::uint32_t t = e->triangle();
         if (e->is_end() || side_[t] != kBoth) continue;
         prefetch(tris_.address(t));
