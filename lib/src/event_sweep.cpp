@@ -103,9 +103,6 @@ void radix_sort_by_position(Event* data, Event* buffer, std::uint32_t count, std
     if (from != data) std::memcpy(data, from, sizeof(Event) * count);
 }
 
-// (a < b) for events, without branches.
-bool event_less(const Event& a, const Event& b) { return (a.pos < b.pos) | ((a.pos == b.pos) & (a.packed < b.packed)); }
-
 // Best split along one axis by a sweep over its sorted events. Under the closed-cell
 // rule a plane at q has on its left every triangle whose extent starts at or before q,
 // and on its right every one whose extent ends at or after q: a triangle touching the
@@ -242,6 +239,7 @@ void EventSweep::carve(Carver& c, Node*& nodes) {
     pool_slots_ = static_cast<std::uint32_t>(slots);
     nodes = reinterpret_cast<Node*>(pool_);  // null when only measuring
     side_ = c.take<std::uint8_t>(limits_.triangles);
+    straddler_of_ = c.take<std::uint32_t>(limits_.triangles);
     const bool radix = limits_.triangles >= kRadixMinTriangles;
     radix_counts_ = c.take<std::uint32_t>(radix ? std::size_t{kRadixPasses} * kRadixBuckets : 0);
 }
@@ -307,13 +305,12 @@ void EventSweep::write_references(const PendingNode& node, std::uint32_t* out) c
 // right child's lists in place of the parent's, one axis at a time; then both move up so
 // that the right child's block ends where the parent's did and the left child's (built
 // next, the stack's top) lies just below it. On each axis, a child's list is the parent's
-// events of the triangles entirely on its side, in their sorted order, merged with the
-// freshly sorted events of the straddlers clipped to the child. The left child's fresh
-// events are sorted at the end of its list and merged forwards in place: the merge writes
-// at most as far as it has read, since the parent's events it still has to write fill
-// exactly the gap before the unread fresh events. The right child's events are packed at
-// the start of the parent's list (a child holds at most as many triangles as its parent)
-// and its fresh events, sorted below the left block, merged in from the back.
+// events of the triangles entirely on its side and those of straddlers that clipping left
+// as they were, in their sorted order, merged with the freshly sorted events that
+// clipping changed. Dealing packs the left child's kept events at the start of its list
+// and the right child's at the start of the parent's (a child holds at most as many
+// triangles as its parent); then each child's fresh events, sorted below the left block,
+// are merged in from the back.
 ChildLayout EventSweep::divide(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                                const Box& right_cell) {
     // The stack's layout without moving an event: the empty child's block is empty and
@@ -326,18 +323,17 @@ ChildLayout EventSweep::divide(const PendingNode& node, const SplitCandidate& sp
     const std::uint32_t left_events = 2 * (d.left_only + d.left_straddlers);
     Event* const parent = pool_ + node.base;
     Event* const left_block = parent - 3 * left_events;
-    Event* const right_fresh = left_block - 2 * d.right_straddlers;
+    Event* const fresh = left_block - 2 * d.straddlers;  // either child's, one at a time
     for (int a = 0; a < 3; ++a) {
         Event* const left_begin = left_block + left_events * a;
-        Event* const left_end = left_begin + left_events;
-        Event* const left_fresh = left_end - 2 * d.left_straddlers;
-        straddler_events(a, kRightOnly, d.straddlers, right_fresh);
-        straddler_events(a, kLeftOnly, d.straddlers, left_fresh);
-        sort_events(right_fresh, left_block);
-        sort_events(left_fresh, left_end);
         Event* const list = parent + 2 * node.count * a;
-        Event* const packed = deal(list, 2 * node.count, left_begin, left_fresh, left_end);
-        merge_backwards(list, packed, right_fresh, 2 * d.right_straddlers);
+        const Dealt dealt = deal(list, 2 * node.count, left_begin, a);
+        const std::uint32_t left_fresh = changed_events(a, kLeftOnly, d.straddlers, fresh);
+        sort_events(fresh, fresh + left_fresh);
+        merge_backwards(left_begin, dealt.left_end, fresh, left_fresh);
+        const std::uint32_t right_fresh = changed_events(a, kRightOnly, d.straddlers, fresh);
+        sort_events(fresh, fresh + right_fresh);
+        merge_backwards(list, dealt.right_end, fresh, right_fresh);
     }
     // The right lists move up (each to no lower than it lies, and the last first, so none
     // overwrites one still to move), then the left block to just below them.
@@ -350,35 +346,37 @@ ChildLayout EventSweep::divide(const PendingNode& node, const SplitCandidate& sp
     return {left_events / 2, right_events / 2, right_base - 3 * left_events, right_base};
 }
 
-// Deals the parent's events: those of left-only triangles merged with the left child's
-// fresh events, those of right-only triangles packed at the start of `parent` (which
-// writes no further than it has read); returns the end of the packed ones. The side of an
-// event varies unpredictably, so it selects the output pointer (a conditional move)
-// instead of a branch; straddlers' parent events are written to a slot never advanced
-// past. A branch is taken only where a fresh event comes first, which is rare.
-Event* EventSweep::deal(Event* parent, std::uint32_t count, Event* left, const Event* left_fresh,
-                        const Event* left_end) const {
-    // Above every event: positions are finite.
-    constexpr Event kNone{std::numeric_limits<float>::infinity(), 0xFFFFFFFFu};
-    Event left_next = left_fresh < left_end ? *left_fresh : kNone;
+// Deals the parent's events on one axis: those of left-only triangles to `left`, those of
+// right-only triangles packed at the start of `parent` (which writes no further than it
+// has read), and a straddler's to each child whose clipped bounds kept it (the same
+// position, bit for bit), noting which it kept. The side of an event varies
+// unpredictably, so for the one-sided triangles it selects the output pointer (a
+// conditional move) instead of a branch; only a straddler's event, which is rare, takes
+// a branch.
+EventSweep::Dealt EventSweep::deal(Event* parent, std::uint32_t count, Event* left, int axis) const {
     Event* right = parent;
-    Event discard;
     for (std::uint32_t i = 0; i < count; ++i) {
         const Event e = parent[i];
         const std::uint8_t side = side_[e.triangle()];
-        const bool to_left = side == kLeftOnly, to_right = side == kRightOnly;
-        // Nearly always e lies below the next fresh event; only otherwise look closer.
-        if (to_left && !(e.pos < left_next.pos) && event_less(left_next, e)) {
-            while (left_fresh < left_end && *left_fresh < e) *left++ = *left_fresh++;
-            left_next = left_fresh < left_end ? *left_fresh : kNone;
+        if (side == kBoth) {
+            Straddler& s = straddlers_[straddler_of_[e.triangle()]];
+            const std::uint8_t end = e.is_end() ? 1 : 0;
+            if (!s.left.empty() && same_bits(end ? s.left.hi[axis] : s.left.lo[axis], e.pos)) {
+                *left++ = e;
+                s.kept |= kKeptLeftLo << end;
+            }
+            if (!s.right.empty() && same_bits(end ? s.right.hi[axis] : s.right.lo[axis], e.pos)) {
+                *right++ = e;
+                s.kept |= kKeptRightLo << end;
+            }
+            continue;
         }
-        Event* out = to_left ? left : (to_right ? right : &discard);
-        *out = e;
+        const bool to_left = side == kLeftOnly;
+        *(to_left ? left : right) = e;
         left += to_left;
-        right += to_right;
+        right += !to_left;
     }
-    // What is left of the fresh events already lies where it belongs.
-    return right;
+    return {left, right};
 }
 
 // Marks each triangle of the node left-only, right-only or straddling, and clips the
@@ -417,7 +415,9 @@ EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCa
         const std::uint32_t t = e->triangle();
         if (e->is_end() || side_[t] != kBoth) continue;
         prefetch(tris_.address(t));
-        straddlers_[d.straddlers++].triangle = t;
+        straddler_of_[t] = d.straddlers;
+        straddlers_[d.straddlers].triangle = t;
+        straddlers_[d.straddlers++].kept = 0;
     }
     for (std::uint32_t i = 0; i < d.straddlers; ++i) {
         Straddler& s = straddlers_[i];
@@ -428,15 +428,22 @@ EventSweep::Division EventSweep::classify(const PendingNode& node, const SplitCa
     return d;
 }
 
-// The events on one axis of the straddlers' clipped bounds in one child, unsorted.
-void EventSweep::straddler_events(int axis, Side side, std::uint32_t straddlers, Event* out) const {
+// The events on one axis of the straddlers' clipped bounds in one child that deal() did
+// not keep, unsorted; returns how many. The right child's come last on each axis, so
+// they clear the kept marks for the next.
+std::uint32_t EventSweep::changed_events(int axis, Side side, std::uint32_t straddlers, Event* out) const {
+    const Event* const first = out;
+    const std::uint8_t lo_kept = side == kLeftOnly ? kKeptLeftLo : kKeptRightLo;
     for (std::uint32_t s = 0; s < straddlers; ++s) {
-        const Straddler& st = straddlers_[s];
+        Straddler& st = straddlers_[s];
         const Box& b = side == kLeftOnly ? st.left : st.right;
-        if (b.empty()) continue;
-        *out++ = {b.lo[axis], st.triangle << 1};
-        *out++ = {b.hi[axis], (st.triangle << 1) | 1u};
+        if (!b.empty()) {
+            if (!(st.kept & lo_kept)) *out++ = {b.lo[axis], st.triangle << 1};
+            if (!(st.kept & (lo_kept << 1))) *out++ = {b.hi[axis], (st.triangle << 1) | 1u};
+        }
+        if (side == kRightOnly) st.kept = 0;
     }
+    return static_cast<std::uint32_t>(out - first);
 }
 
 }  // namespace kdtrav::detail

@@ -42,10 +42,14 @@ struct EventGroups {
 };
 
 // A straddling triangle's clipped bounds in each child; empty where it does not touch.
+// `kept` marks which of its parent events on the axis being dealt a child keeps as they
+// are (kKeptLeftLo << is_end, kKeptRightLo << is_end): clipping did not move them.
 struct Straddler {
     std::uint32_t triangle;
     Box left, right;
+    std::uint8_t kept;
 };
+inline constexpr std::uint8_t kKeptLeftLo = 1, kKeptRightLo = 4;
 
 class EventSweep {
 public:
@@ -73,9 +77,15 @@ private:
 
     Division classify(const PendingNode& node, const SplitCandidate& split, const Box& left_cell,
                       const Box& right_cell);
-    void straddler_events(int axis, Side side, std::uint32_t straddlers, Event* out) const;
+    // Where deal() left each child's kept events: they end before these.
+    struct Dealt {
+        Event* left_end;
+        Event* right_end;
+    };
+
+    std::uint32_t changed_events(int axis, Side side, std::uint32_t straddlers, Event* out) const;
     EventGroups groups_below(const PendingNode& node) const;
-    Event* deal(Event* parent, std::uint32_t count, Event* left, const Event* left_fresh, const Event* left_end) const;
+    Dealt deal(Event* parent, std::uint32_t count, Event* left, int axis) const;
 
     MeshSource tris_;
     const BuildConfig& config_;
@@ -87,6 +97,7 @@ private:
     std::uint32_t pool_slots_ = 0;
     Straddler* straddlers_ = nullptr;        // in the gap, during divide()
     std::uint8_t* side_ = nullptr;           // N
+    std::uint32_t* straddler_of_ = nullptr;  // N: a straddler's index in straddlers_, during divide()
     std::uint32_t* radix_counts_ = nullptr;  // the root sort's histograms, large N only
 };
 

@@ -65,7 +65,7 @@ std::size_t max_references(std::size_t triangle_count, const BuildConfig& config
 
 // Bytes of arena a build of n triangles needs (an upper bound; the arena should be
 // aligned to 8 bytes, or up to 7 more bytes are needed). 0 beyond the supported count.
-// The sweep takes 137 bytes per triangle with the default budget (plus 24 KiB from 2048
+// The sweep takes 141 bytes per triangle with the default budget (plus 24 KiB from 2048
 // triangles on), the binned method about 250; compact() then moves the tree into
 // exactly its size.
 std::size_t required_bytes(std::size_t triangle_count, const BuildConfig& config = {});
