@@ -10,6 +10,7 @@
 # Usage: bench/results.sh [STAGE...]     stages: machine rays info bench sweep buildtime ab tables
 #                                        (default: all, in that order), and cachegrind (not in
 #                                        the default list: about 9 minutes, then `tables` again)
+#                                        and builddocs (splices the builder rows into docs/results.md)
 # Environment:
 #   BUILD   build directory with kdtrav and bench/short_stack_sweep (default <repo>/build-results)
 #   OUT     where JSON, logs and tables go (default $BUILD/results)
@@ -22,7 +23,7 @@
 #   COMMIT  what the binaries were built from, for machine.txt (default: git log -1 of the repo)
 #   SCENES  which of "dragon bunny default" (default all three)
 #   PNG     the sweep's figure (default <repo>/docs/short_stack.png)
-# Each stage can be rerun alone (e.g. `bench/results.sh buildtime tables` after a builder
+# Each stage can be rerun alone (e.g. `bench/results.sh rays buildtime tables builddocs` after a builder
 # change); `tables` reads whatever JSON is in $OUT.
 # Needs: bash, node (tables), gnuplot with pngcairo (sweep; Debian gnuplot-nox), valgrind
 # (cachegrind).
@@ -199,12 +200,21 @@ stage_tables() {
     echo "wrote $OUT/tables.md"
 }
 
+# Splices the builder rows that `tables` wrote ($OUT/builds.md) into docs/results.md,
+# between the builds markers; the rest of the doc is left as it is.
+stage_builddocs() {
+    need python3 "the splice step (bench/splice_docs.py)"
+    [ -f "$OUT/builds.md" ] || { echo "results.sh: $OUT/builds.md missing: run the tables stage first" >&2; exit 1; }
+    python3 "$repo/bench/splice_docs.py" "$repo/docs/results.md" "$OUT/builds.md" builds "bench/results.sh buildtime tables builddocs"
+    echo "spliced $OUT/builds.md into docs/results.md"
+}
+
 stages=("$@")
 [ ${#stages[@]} -eq 0 ] && stages=(machine rays info bench sweep buildtime ab tables)
 for st in "${stages[@]}"; do
     case $st in
-        machine | rays | info | bench | sweep | buildtime | ab | cachegrind | tables) "stage_$st" ;;
-        *) echo "results.sh: unknown stage '$st' (machine rays info bench sweep buildtime ab cachegrind tables)" >&2
+        machine | rays | info | bench | sweep | buildtime | ab | cachegrind | tables | builddocs) "stage_$st" ;;
+        *) echo "results.sh: unknown stage '$st' (machine rays info bench sweep buildtime ab cachegrind tables builddocs)" >&2
            exit 2 ;;
     esac
 done

@@ -133,6 +133,7 @@ p();
 
 p("### Foundation: builds and trees");
 p();
+const buildsFrom = lines.length;
 {
     const rows = [], trees = [];
     for (const s of scenes) {
@@ -160,6 +161,9 @@ p();
     table(["scene", "builder", "nodes", "depth", "refs/tri", "SAH cost", "bytes/tri", "Embree bytes/tri", "inner/ray",
            "leaves/ray", "prim tests/ray", "Mrays/s (CPU)", "vs Embree"], trees, ["l", "l"]);
 }
+
+// The builder rows alone too, for `bench/results.sh builddocs` to splice into docs/results.md.
+fs.writeFileSync(path.join(out, "builds.md"), lines.slice(buildsFrom).join("\n").trimEnd() + "\n");
 
 p("### 3. The survey's other hardware-independent claims");
 p();
