@@ -52,9 +52,12 @@ struct TrianglePrecomputed {
     }
 };
 
+// A miss has hit = false and t = +inf, which no hit has (hit_at). (Being not all zero bytes
+// also keeps GCC at -Os from clearing the struct with a call to memset for every miss: on
+// a Cortex-M4F that was 6% of a ray's instructions.)
 struct TriangleHit {
     bool hit = false;
-    float t = 0.0f, u = 0.0f, v = 0.0f;
+    float t = std::numeric_limits<float>::infinity(), u = 0.0f, v = 0.0f;
     bool exact_path = false;  // exact_side ran, hit or miss (for instrumentation; not the certificates alone)
 };
 
@@ -74,7 +77,7 @@ KDTRAV_INLINE constexpr bool opposite(const FilteredSide& a, const FilteredSide&
 // A hit with t in [tmin, tmax], finite; otherwise a miss.
 constexpr TriangleHit hit_at(float t, float u, float v, float tmin, float tmax, bool exact_path) {
     // Rejects a NaN t, and t = +inf: a hit too far for a float is no point of the ray.
-    if (!(t >= tmin && t <= tmax) || t == std::numeric_limits<float>::infinity()) return {false, 0, 0, 0, exact_path};
+    if (!(t >= tmin && t <= tmax) || t == std::numeric_limits<float>::infinity()) return {.exact_path = exact_path};
     return {true, t, u, v, exact_path};
 }
 
@@ -189,7 +192,7 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
         positive += e[i].sign > 0;
         negative += e[i].sign < 0;
     }
-    if ((positive > 0 && negative > 0) || positive + negative == 0) return {false, 0, 0, 0, exact};
+    if ((positive > 0 && negative > 0) || positive + negative == 0) return {.exact_path = exact};
     return estimated_hit(p, v, e, tmin, tmax, exact);
 }
 
