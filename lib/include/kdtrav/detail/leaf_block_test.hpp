@@ -91,12 +91,7 @@ public:
     // Bit i: lane i of the Lanes::kWidth / 4 blocks from `b` is certainly a miss of
     // intersect(), by its miss rule.
     KDTRAV_INLINE unsigned misses(const TriangleBlock* b) const {
-        const auto sheared = [&](int vertex) {
-            const Lanes3<F> v{{Lanes::row(b, 3 * vertex + k_[0]), Lanes::row(b, 3 * vertex + k_[1]),
-                               Lanes::row(b, 3 * vertex + k_[2])}};
-            return shear(v, org_, 0, 1, 2, sx_, sy_);
-        };
-        const ShearedLanes<F> a = sheared(0), v1 = sheared(1), c = sheared(2);
+        const ShearedLanes<F> a = sheared(b, 0), v1 = sheared(b, 1), c = sheared(b, 2);
         const auto su = filtered_side<ProvenEdgeFilter>(c, v1);
         const auto sw = filtered_side<ProvenEdgeFilter>(v1, a);
         const auto sv = filtered_side<ProvenEdgeFilter>(a, c);
@@ -104,6 +99,13 @@ public:
     }
 
 private:
+    // A member, not a lambda: always inlined (a lambda is not, in some callers).
+    KDTRAV_INLINE ShearedLanes<F> sheared(const TriangleBlock* b, int vertex) const {
+        const Lanes3<F> v{
+            {Lanes::row(b, 3 * vertex + k_[0]), Lanes::row(b, 3 * vertex + k_[1]), Lanes::row(b, 3 * vertex + k_[2])}};
+        return shear(v, org_, 0, 1, 2, sx_, sy_);
+    }
+
     Lanes3<F> org_;
     F sx_, sy_;
     int k_[3];
@@ -124,7 +126,8 @@ public:
 struct LaidOutBlocks {
     const TriangleBlock* blocks;
 
-    KDTRAV_INLINE const TriangleBlock* group(std::uint32_t at, const std::uint32_t*, unsigned) {
+    template <class Prims>
+    KDTRAV_INLINE const TriangleBlock* group(std::uint32_t at, const Prims&, unsigned) {
         return blocks + at / kBlockLanes;
     }
     KDTRAV_INLINE Triangle triangle(const TriangleBlock* g, unsigned lane, std::uint32_t) const {
@@ -137,9 +140,10 @@ struct GatheredBlocks {
     Mesh mesh;
     TriangleBlock scratch[Lanes::kWidth / kBlockLanes]{};
 
-    // The lanes of `lanes` (references at + i); the others keep what they had: finite
-    // floats, which the caller masks off.
-    KDTRAV_INLINE const TriangleBlock* group(std::uint32_t at, const std::uint32_t* refs, unsigned lanes) {
+    // The lanes of `lanes` (primitives refs[at + i]); the others keep what they had:
+    // finite floats, which the caller masks off.
+    template <class Prims>
+    KDTRAV_INLINE const TriangleBlock* group(std::uint32_t at, const Prims& refs, unsigned lanes) {
         if constexpr (BlockReject<Lanes>::kRejects)
             for (; lanes != 0; lanes &= lanes - 1) {
                 const unsigned lane = static_cast<unsigned>(std::countr_zero(lanes));
@@ -150,6 +154,11 @@ struct GatheredBlocks {
     KDTRAV_INLINE Triangle triangle(const TriangleBlock*, unsigned, std::uint32_t prim) const {
         return triangle_at(mesh, prim);
     }
+};
+
+// The primitives 0, 1, 2, ... as a sequence of references (brute_force.hpp's order).
+struct EveryPrimitive {
+    constexpr std::uint32_t operator[](std::uint32_t i) const { return i; }
 };
 
 // The lanes of the `width` lanes starting at reference `at` that lie in [first, end).
@@ -185,7 +194,14 @@ struct BlockQuery : QueryContext<Q, Test, Observer> {
         this->observer.leaf(index, leaf, t0, t1);
         const std::uint32_t first = leaf.first_reference(), end = first + leaf.reference_count();
         if (first == end) return;  // most leaves a ray visits are empty (dragon: 8 of 9)
-        const std::uint32_t* refs = this->tree.references.data();
+        test_references(first, end, this->tree.references.data());
+    }
+
+    // Hands the primitives refs[first, end) to the test in order, Lanes::kWidth lanes at a
+    // time from the block of reference `first` (a pointer into the tree's references, or
+    // EveryPrimitive); an any-hit query stops at its first hit.
+    template <class Prims>
+    KDTRAV_INLINE void test_references(std::uint32_t first, std::uint32_t end, const Prims& refs) {
         const float tmin = this->ray.tmin;  // read once, as QueryContext::visit_leaf does
         for (std::uint32_t at = first & ~(kBlockLanes - 1); at < end; at += Lanes::kWidth) {
             const unsigned in_leaf = lanes_in(first, end, at, Lanes::kWidth);
