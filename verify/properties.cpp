@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "kdtrav/detail/leaf_block_test.hpp"
 #include "oracle/oracle.hpp"
 #include "oracle/parameters.hpp"
 #include "testkit/describe.hpp"
@@ -161,13 +162,19 @@ std::string decision_problem(const Triangle& tri, const Ray& ray, bool hit) {
 }
 
 struct RayContext::Memo {
-    Memo(const TreeContext& t, const Ray& r) : tree(&t), ray(r), frame(r) {
+    using Lanes = detail::BaselineLanes;
+    static constexpr std::uint32_t kLanes = Lanes::kWidth;
+
+    Memo(const TreeContext& t, const Ray& r) : tree(&t), ray(r), frame(r), reject(frame), gathered{t.triangles()} {
         bounded = t.candidates().candidates(r, candidates);
     }
 
     const TreeContext* tree;
     Ray ray;
     TrianglePrecomputed frame;  // the float test's, for EX's line_hit
+    // The test's own miss rule on kLanes triangles at a time (detail/leaf_block_test.hpp).
+    detail::BlockReject<Lanes> reject;
+    detail::GatheredBlocks<std::span<const Triangle>, Lanes> gathered;
     // D's candidate set for this ray (candidates.hpp), when its bound applies (`bounded`).
     bool bounded = false;
     std::vector<std::uint32_t> candidates;
@@ -236,6 +243,15 @@ struct RayContext::Memo {
         auto it = decisions.find(prim);
         if (it == decisions.end()) it = decisions.emplace(prim, decision_problem(tri, ray, line_hit(frame, tri))).first;
         return it->second;
+    }
+
+    // Bit i: intersect() misses triangle at + i (one of those below end) by its rule of
+    // two certainly opposite edge signs, which the leaf blocks' SIMD reject evaluates with
+    // the scalar test's templates lane by lane: line_hit() would say false, whatever the
+    // interval. Without SIMD lanes, no bit.
+    unsigned line_misses(std::uint32_t at, std::uint32_t end) {
+        const unsigned lanes = detail::lanes_in(at, end, at, kLanes);
+        return lanes & reject.misses(gathered.group(at, detail::EveryPrimitive{}, lanes));
     }
 
     bool touches(std::uint32_t prim, float t_stop) {
@@ -502,19 +518,28 @@ struct Judge {
         if (!mask.has(Property::EX)) return;
         tally.check(Property::EX);
         // Each triangle either query handed over once, in index order, walking the
-        // ray's sorted candidates alongside.
+        // ray's sorted candidates alongside. A non-candidate is missed by the exact line
+        // (Memo::decision), so the test must miss it: most are seen to, kLanes at a time,
+        // by the test's own miss rule (Memo::line_misses), the others ask line_hit().
         const std::uint64_t n = tree.triangles().size();
         const std::vector<std::uint32_t>& candidates = memo.candidates;
+        constexpr std::uint32_t kLanes = RayContext::Memo::kLanes;
         std::size_t next = 0;  // the first candidate not below prim
-        for (const auto& r : tested_set({&run.closest.tested, &run.any.tested}))
-            for (std::uint64_t i = r.first; i < std::min(r.end(), n); ++i) {
-                const auto prim = static_cast<std::uint32_t>(i);
-                while (next < candidates.size() && candidates[next] < prim) ++next;
-                const std::string& problem = memo.decision(prim, next < candidates.size() && candidates[next] == prim);
-                if (problem.empty()) continue;
-                tally.violate(Property::EX, run.name, where("closest") + ": " + problem);
-                return;
+        for (const auto& r : tested_set({&run.closest.tested, &run.any.tested})) {
+            const auto end = static_cast<std::uint32_t>(std::min(r.end(), n));
+            for (std::uint32_t at = r.first; at < end; at += kLanes) {
+                const unsigned misses = memo.bounded ? memo.line_misses(at, end) : 0u;
+                for (std::uint32_t prim = at; prim < end && prim - at < kLanes; ++prim) {
+                    while (next < candidates.size() && candidates[next] < prim) ++next;
+                    const bool candidate = next < candidates.size() && candidates[next] == prim;
+                    if (!candidate && ((misses >> (prim - at)) & 1u)) continue;
+                    const std::string& problem = memo.decision(prim, candidate);
+                    if (problem.empty()) continue;
+                    tally.violate(Property::EX, run.name, where("closest") + ": " + problem);
+                    return;
+                }
             }
+        }
     }
 
     void watertight() {
