@@ -6,10 +6,11 @@
 // is the exact answer. Teeth: with the error bounds cut, wrong decisions appear.
 //
 // KDTRAV_FILTER_CASES sets the number of cases per decision kind (six kinds); ctest
-// runs the default, 40,000 (240,000 cases); docs/verification.md reports 200,000 (1.2·10^6
-// cases), run by hand.
+// runs the defaults: 170,000 per kind for the cross-check (1.02·10^6 cases), 40,000 for
+// the teeth.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -27,10 +28,14 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-std::size_t cases_per_kind() {
+// KDTRAV_FILTER_CASES, else `fallback`.
+std::size_t cases_per_kind(std::size_t fallback) {
     const char* env = std::getenv("KDTRAV_FILTER_CASES");
-    return env ? std::strtoull(env, nullptr, 10) : 40000;
+    return env ? std::strtoull(env, nullptr, 10) : fallback;
 }
+// The cross-check's default: 6 kinds of 170,000, over 10^6 cases; the teeth, which
+// only need to see a wrong decision, 40,000 per kind.
+constexpr std::size_t kCrossCheckCases = 170000, kTeethCases = 40000;
 
 // A scale 2^k: 2^-100 .. 2^100 with the extremes often, so huge and tiny coordinates come up.
 float scale(testkit::Rng& rng) {
@@ -76,13 +81,16 @@ std::string describe(Vec3 v) { return testkit::describe(v); }
 // Four points with a planted coincidence, scaled by a power of two (which keeps it).
 // kind 0: random; 1: p exactly on the plane of a, b, c (lattice points on an integer
 // plane, products rounded in double); 2: a, b, c collinear; 3: p = a vertex; 4: p on
-// the edge a-b (midpoint of even lattice points).
+// the edge a-b (midpoint of even lattice points); 5: near-degenerate, the points of
+// kind 1 with one coordinate of one point moved by one ulp (off the plane by far less
+// than any rounding of the evaluation: the exact sign is not 0, and the double value's
+// sign is often wrong).
 std::array<Vec3, 4> planted_points(testkit::Rng& rng) {
     std::array<Vec3, 4> v;
-    const std::uint32_t kind = rng.below(5);
+    const std::uint32_t kind = rng.below(6);
     if (kind == 0) {
         for (auto& p : v) p = random_point(rng);
-    } else if (kind == 1) {
+    } else if (kind == 1 || kind == 5) {
         // The plane n·x = 0 through the origin with small integer n, points found by
         // solving for the coordinate whose coefficient is ±1.
         const int n0 = rng.between(-7, 7), n1 = rng.between(-7, 7), n2 = rng.chance(50) ? 1 : -1;
@@ -90,6 +98,10 @@ std::array<Vec3, 4> planted_points(testkit::Rng& rng) {
             const float x = static_cast<float>(rng.between(-(1 << 20), 1 << 20));
             const float y = static_cast<float>(rng.between(-(1 << 20), 1 << 20));
             p = {x, y, -(static_cast<float>(n0) * x + static_cast<float>(n1) * y) * static_cast<float>(n2)};
+        }
+        if (kind == 5) {
+            float& c = v[rng.below(4)][rng.below(3)];
+            c = std::nextafter(c, rng.chance(50) ? kInf : -kInf);
         }
     } else if (kind == 2) {
         const Vec3 a = lattice(rng, 10), step = lattice(rng, 6);
@@ -281,28 +293,30 @@ void cross_check_line_triangle(std::size_t n, double bound_scale, Tally& t) {
     }
 }
 
-// Each check, and the cut of its bound that the teeth use: the triple products' rounding
-// errors are a sizeable part of their bound, so 1/16 of it decides wrongly; the slab
-// parameters of float inputs round only when a difference spans more than 53 bits, and
-// then by far less than the bound, so only a filter with no bound at all (plain double
-// comparisons) is seen to be wrong there. SC's parameter comparisons have no teeth of
-// their own: with no bound at all they still send equal approximations to rationals, and
-// an order reversal needs a twice-rounded crossing strictly past another parameter,
-// which no planted case produced; their enclosure is the slab filter's (same radius).
+// Each check, and the cut of its bound that the teeth use. Edge sides (and with them
+// line/triangle) and the slab parameters are seen wrong with a bound of one unit
+// roundoff (eps·P for the triple product, a radius of eps·|t| for a slab parameter,
+// 1/8 and 1/6 of the proven ones): the rounding errors of planted exact zeros and of
+// tiny origins aimed at huge boxes exceed one eps. Orientation and segment/triangle
+// errors stay below one eps on these cases (0 wrong of 170,000 each), so they are cut
+// to 1/16. SC's parameter comparisons have no teeth of their own: with no bound at all
+// they still send equal approximations to rationals, and an order reversal needs a
+// twice-rounded crossing strictly past another parameter, which no planted case
+// produced; their enclosure is the slab filter's (same radius).
 struct Kind {
     const char* name;
     std::function<void(std::size_t, double, Tally&)> check;
     double teeth_scale;  // < 0: no teeth
 };
 const Kind kChecks[] = {{"orientation", cross_check_orientation, 1.0 / 16},
-                        {"edge_side", cross_check_edge_side, 1.0 / 16},
-                        {"segment/box", cross_check_segment_box, 0.0},
+                        {"edge_side", cross_check_edge_side, 1.0 / 8},
+                        {"segment/box", cross_check_segment_box, 1.0 / 6},
                         {"SC parameters", cross_check_parameters, -1.0},
                         {"segment/triangle", cross_check_segment_triangle, 1.0 / 16},
-                        {"line/triangle", cross_check_line_triangle, 1.0 / 16}};
+                        {"line/triangle", cross_check_line_triangle, 1.0 / 8}};
 
 TEST(Filter, AgreesWithExactArithmetic) {
-    const std::size_t n = cases_per_kind();
+    const std::size_t n = cases_per_kind(kCrossCheckCases);
     std::size_t total = 0;
     for (const auto& [name, check, teeth] : kChecks) {
         Tally t;
@@ -321,7 +335,7 @@ TEST(Filter, AgreesWithExactArithmetic) {
 // Teeth: an error bound cut (kChecks) makes a filter decide cases whose exact answer it
 // cannot know; the cross-check must see a wrong decision in each kind.
 TEST(Filter, TooOptimisticBoundsAreCaught) {
-    const std::size_t n = cases_per_kind();
+    const std::size_t n = cases_per_kind(kTeethCases);
     for (const auto& [name, check, teeth] : kChecks) {
         if (teeth < 0) continue;  // none (above)
         Tally t;
