@@ -462,6 +462,18 @@ KDTRAV_INLINE std::uint32_t entry_node(const TreeView& tree, const PacketRays<La
 // A leaf with no reference.
 constexpr bool is_empty_leaf(const Node& n) { return n.is_leaf() && n.reference_count() == 0; }
 
+// The children of inner node `index` in the order of an octant group with direction
+// signs `negative`: near (the side the rays leave first) and far.
+struct OrderedChildren {
+    std::uint32_t near, far;
+};
+
+KDTRAV_INLINE constexpr OrderedChildren ordered_children(const Node& node, std::uint32_t index,
+                                                         const bool negative[3]) {
+    const std::uint32_t left = index + 1, right = node.right_child();
+    return negative[node.axis()] ? OrderedChildren{right, left} : OrderedChildren{left, right};
+}
+
 // Bounds on the intervals of every active lane of a packet at one node.
 struct ShaftBounds {
     float t0, t1;
@@ -521,9 +533,7 @@ KDTRAV_NOINLINE bool shaft_reaches_primitives(const TreeView& tree, const Packet
             continue;
         }
         const ShaftStep s = shaft_step(h, node, b);
-        const bool neg = negative[node.axis()];
-        const std::uint32_t near_child = neg ? node.right_child() : index + 1;
-        const std::uint32_t far_child = neg ? index + 1 : node.right_child();
+        const auto [near_child, far_child] = ordered_children(node, index, negative);
         if (s.near && s.far) pending[size++] = {far_child, s.far_b};
         index = s.near ? near_child : far_child;
         b = s.near ? s.near_b : s.far_b;
@@ -571,9 +581,7 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
             return done(kNoEntry);
         }
         const ShaftStep s = shaft_step(h, node, b);
-        const bool neg = negative[node.axis()];
-        const std::uint32_t near_child = neg ? node.right_child() : index + 1;
-        const std::uint32_t far_child = neg ? index + 1 : node.right_child();
+        const auto [near_child, far_child] = ordered_children(node, index, negative);
         const bool clip = s.near && s.far;
         bool near = s.near, far = s.far;
         if (clip) {
@@ -674,9 +682,7 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
                 }
             } else {
                 const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
-                const std::uint32_t left = index + 1, right = node.right_child();
-                const bool neg = negative[node.axis()];
-                const std::uint32_t near_child = neg ? right : left, far_child = neg ? left : right;
+                const auto [near_child, far_child] = ordered_children(node, index, negative);
                 LaneMask near = c.near, far = c.far;
                 if constexpr (Walk == PacketWalk::shaft)
                     if (near != 0 && far != 0) {
