@@ -21,23 +21,12 @@ foreach(source ${KDTRAV_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
 endforeach()
 
-# test_leaf_lanes_isa: the leaf lanes of every instruction set, compiled once per ISA
-# (tests/leaf_lanes_isa.cpp with its -m flag, the baseline copy first, as tools/ does);
-# the test skips a set this CPU lacks. Elsewhere than on x86-64 it has nothing to test.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  foreach(entry "sse2|kdtrav::detail::BaselineLanes|" "avx2|kdtrav::detail::avx2::Lanes|-mavx2"
-                "avx512|kdtrav::detail::avx512::Lanes|-mavx512f")
-    string(REPLACE "|" ";" fields "${entry}")
-    list(GET fields 0 isa)
-    list(GET fields 1 lanes)
-    list(GET fields 2 flag)
-    add_library(test_lanes_${isa} OBJECT leaf_lanes_isa.cpp)
-    target_link_libraries(test_lanes_${isa} PRIVATE kdtrav)
-    target_compile_definitions(test_lanes_${isa} PRIVATE KDTRAV_TEST_ISA=${isa} KDTRAV_TEST_LANES=${lanes})
-    target_compile_options(test_lanes_${isa} PRIVATE -Wall -Wextra -Werror ${flag})
-    target_sources(test_leaf_lanes_isa PRIVATE $<TARGET_OBJECTS:test_lanes_${isa}>)
-  endforeach()
-  target_compile_definitions(test_leaf_lanes_isa PRIVATE KDTRAV_TEST_WIDE_ISAS=1)
+# test_leaf_lanes_isa: the leaf lanes of every instruction set of cmake/isas.cmake,
+# compiled once per ISA (tests/leaf_lanes_isa.cpp with its -m flag, as tools/ does); the
+# test skips a set this CPU lacks. Elsewhere than on x86-64 it has nothing to test.
+include(${PROJECT_SOURCE_DIR}/cmake/isas.cmake)
+if(KDTRAV_WIDE_ISAS)
+  kdtrav_add_isa_objects(test_lanes leaf_lanes_isa.cpp test_leaf_lanes_isa KDTRAV_TEST)
 endif()
 
 # The C API from C99 (tests/c_api/): not a GoogleTest program.

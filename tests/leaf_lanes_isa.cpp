@@ -52,10 +52,50 @@ void trace(const detail::LeafblockData& data, std::span<const Triangle> triangle
     }
 }
 
+void crossings(const detail::PacketRays<16>* rays, const detail::LaneIntervals<16>* t, const Node* nodes, std::size_t n,
+               detail::PacketCrossing<16>* out) {
+    for (std::size_t k = 0; k < n; ++k)
+        out[k] = detail::cross_split_lanes<Lanes>(rays[k], nodes[k], t[k], detail::kAllLanes<16>);
+}
+
+template <class V>
+void packets_of(const PacketT<4>::Data& data, std::span<const Triangle> triangles, std::span<const Ray> rays,
+                std::span<Hit> closest, std::span<Hit> any) {
+    constexpr std::size_t n = V::lanes;
+    for (std::size_t i = 0; i + n <= rays.size(); i += n) {
+        trace_packet<V>(data, triangles, std::span<const Ray, n>(rays.data() + i, n),
+                        std::span<Hit, n>(closest.data() + i, n));
+        trace_packet<V, Query::any_hit>(data, triangles, std::span<const Ray, n>(rays.data() + i, n),
+                                        std::span<Hit, n>(any.data() + i, n));
+    }
+}
+
+void packets(std::size_t variant, const PacketT<4>::Data& data, std::span<const Triangle> triangles,
+             std::span<const Ray> rays, std::span<Hit> closest, std::span<Hit> any) {
+    using detail::PacketWalk;
+    switch (variant) {
+        case 0:
+            return packets_of<PacketT<4, kMaxTreeDepth, PacketWalk::octant_groups, Lanes>>(data, triangles, rays,
+                                                                                           closest, any);
+        case 1:
+            return packets_of<PacketT<8, kMaxTreeDepth, PacketWalk::octant_groups, Lanes>>(data, triangles, rays,
+                                                                                           closest, any);
+        case 2:
+            return packets_of<PacketT<16, kMaxTreeDepth, PacketWalk::octant_groups, Lanes>>(data, triangles, rays,
+                                                                                            closest, any);
+        case 3:
+            return packets_of<PacketT<16, kMaxTreeDepth, PacketWalk::shaft, Lanes>>(data, triangles, rays, closest,
+                                                                                    any);
+        default:
+            return packets_of<PacketT<16, kMaxTreeDepth, PacketWalk::omnidirectional, Lanes>>(data, triangles, rays,
+                                                                                              closest, any);
+    }
+}
+
 }  // namespace
 
 #define KDTRAV_STRING(x) KDTRAV_STRING2(x)
 #define KDTRAV_STRING2(x) #x
-IsaLanes lanes() { return {KDTRAV_STRING(KDTRAV_TEST_ISA), W, filtered_sides, misses, trace}; }
+IsaLanes lanes() { return {KDTRAV_STRING(KDTRAV_TEST_ISA), W, filtered_sides, misses, trace, crossings, packets}; }
 
 }  // namespace kdtrav::lanes_test::KDTRAV_TEST_ISA

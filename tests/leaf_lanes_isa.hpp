@@ -26,6 +26,15 @@ struct IsaLanes {
     // leafblock-direction on these lanes, closest and any hit of every ray.
     void (*trace)(const detail::LeafblockData& data, std::span<const Triangle> triangles, std::span<const Ray> rays,
                   std::span<Hit> closest, std::span<Hit> any);
+    // The packet classification (cross_split_lanes) of 16-lane packets on these lanes:
+    // near_t1, far_t0 and the near and far lane bits of packet k at node nodes[k].
+    void (*crossings)(const detail::PacketRays<16>* rays, const detail::LaneIntervals<16>* t, const Node* nodes,
+                      std::size_t n, detail::PacketCrossing<16>* out);
+    // The packet variants on these lanes (packet-4, -8, -16, packet-shaft-16, packet-omni-16,
+    // in that order), rays in consecutive packets, closest and any hit of every ray.
+    static constexpr std::size_t kPacketVariants = 5;
+    void (*packets)(std::size_t variant, const PacketT<4>::Data& data, std::span<const Triangle> triangles,
+                    std::span<const Ray> rays, std::span<Hit> closest, std::span<Hit> any);
 };
 
 #define KDTRAV_DECLARE_LANES_TEST(isa) \

@@ -4,10 +4,12 @@
 // recursive-direction: each lane's filtered side (value bits and certain flag, exact ties
 // included), the block reject (exactly the scalar miss rule, over groups of two and four
 // blocks), and leafblock-direction's hits on those lanes, laid out and gathered, closest
-// and any hit, bit-identical to recursive-direction's. The lane code is compiled once per
+// and any hit, bit-identical to recursive-direction's; the packet classification on those
+// lanes (bit-identical to the portable loop) and the packet variants' hits on them. The lane code is compiled once per
 // instruction set (tests/leaf_lanes_isa.cpp); a set this CPU lacks is skipped, by name.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <string>
 #include <vector>
 
@@ -177,6 +179,105 @@ TEST_P(LeafLanes, TracesLikeRecursiveDirection) {
         }
     }
     EXPECT_GT(compared, 1000u);
+}
+
+// The packet classification on these lanes: every lane's near exit and far entry (bits)
+// and its near and far flags equal the portable loop's (the scalar formulas), for
+// packets with tiny, huge, zero and NaN-making direction components, lanes in the plane,
+// and lanes whose interval touches the near or the far child in exactly one point.
+TEST_P(LeafLanes, PacketCrossingEqualsThePortableOne) {
+    KDTRAV_LANES_OR_SKIP(l);
+    testkit::Rng rng(4242);
+    const auto component = [&] {
+        const float m = rng.uniform(-1.0f, 1.0f);
+        switch (rng.below(8)) {
+            case 0: return m * 0x1p-140f;  // tiny: the reciprocal is infinite, the product NaN or inf
+            case 1: return m * 0x1p100f;   // huge: the reciprocal is subnormal or zero
+            case 2: return 0.0f;
+            default: return m;
+        }
+    };
+    const std::size_t n = 20000;
+    std::vector<PacketRays<16>> rays(n);
+    std::vector<LaneIntervals<16>> t(n);
+    std::vector<Node> nodes(n);
+    std::size_t touching = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const int axis = static_cast<int>(rng.below(3));
+        const float split = rng.uniform(-2.0f, 2.0f);
+        nodes[k] = Node::inner(axis, split, 2);
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            Ray r{{rng.uniform(-2.0f, 2.0f), rng.uniform(-2.0f, 2.0f), rng.uniform(-2.0f, 2.0f)},
+                  {component(), component(), component()},
+                  0.0f,
+                  10.0f};
+            if (rng.below(8) == 0) r.org[axis] = split;  // in the plane
+            const RayPrecomputed pre(r);
+            rays[k].set(i, pre);
+            const float a = rng.uniform(0.0f, 4.0f), b = rng.uniform(0.0f, 4.0f);
+            t[k].t0[i] = a < b ? a : b;
+            t[k].t1[i] = a < b ? b : a;
+            // Some lanes touch a child in one point: t0 == the near exit, or t1 == the far entry.
+            const TInterval w = widen_split_distance(pre.distance_to_plane(axis, split));
+            if (i % 4 == 1 && w.hi == w.hi) t[k].t0[i] = w.hi, t[k].t1[i] = w.hi + 1.0f, ++touching;
+            if (i % 4 == 2 && w.lo == w.lo) t[k].t1[i] = w.lo, t[k].t0[i] = w.lo - 1.0f, ++touching;
+        }
+    }
+    std::vector<PacketCrossing<16>> got(n);
+    l.crossings(rays.data(), t.data(), nodes.data(), n, got.data());
+    std::size_t near_and_far = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const PacketCrossing<16> want = cross_split_portable(rays[k], nodes[k], t[k], kAllLanes<16>);
+        ASSERT_EQ(got[k].near, want.near) << l.name << ", packet " << k;
+        ASSERT_EQ(got[k].far, want.far) << l.name << ", packet " << k;
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            ASSERT_TRUE(testkit::same_bits(got[k].near_t1[i], want.near_t1[i]))
+                << l.name << ", packet " << k << " lane " << i;
+            ASSERT_TRUE(testkit::same_bits(got[k].far_t0[i], want.far_t0[i]))
+                << l.name << ", packet " << k << " lane " << i;
+        }
+        near_and_far += static_cast<std::size_t>(std::popcount(want.near & want.far));
+    }
+    EXPECT_GT(touching, n * 4);
+    EXPECT_GT(near_and_far, n);  // lanes crossing the plane (both children) are common
+}
+
+// The packet variants on these lanes: every ray's closest hit is recursive-direction's,
+// bit for bit, and its any hit finds a hit exactly when recursive-direction's does, in
+// packets of the mixed rays as they come (several octants and malformed rays per packet)
+// and in coherent bundles (one origin, directions a little apart).
+TEST_P(LeafLanes, PacketsTraceLikeRecursiveDirection) {
+    KDTRAV_LANES_OR_SKIP(l);
+    std::size_t compared = 0;
+    for (const Case& c : cases()) {
+        const std::span<const Triangle> tris(c.built.triangles);
+        const support::PreparedVariant<Packet4> prepared(c.built.tree());
+        const support::PreparedVariant<RecursiveDirection> reference(c.built.tree());
+        ASSERT_EQ(prepared.status, Status::ok);
+        std::vector<Ray> rays = rays_for(c, 160);
+        const std::size_t mixed = rays.size();
+        for (std::size_t k = 0; k < mixed; k += 7)
+            for (std::uint32_t i = 0; i < 16; ++i) {
+                Ray r = rays[k];
+                r.dir[i % 3] += 0x1p-9f * static_cast<float>(i) * (abs(r.dir[i % 3]) + 0.01f);
+                rays.push_back(r);
+            }
+        rays.resize(rays.size() / 16 * 16);
+        std::vector<Hit> closest(rays.size()), any(rays.size());
+        for (std::size_t v = 0; v < IsaLanes::kPacketVariants; ++v) {
+            l.packets(v, prepared.data, tris, rays, closest, any);
+            for (std::size_t i = 0; i < rays.size(); ++i) {
+                const Hit want = kdtrav::trace<RecursiveDirection>(reference.data, tris, rays[i]);
+                const Hit want_any = kdtrav::trace<RecursiveDirection, Query::any_hit>(reference.data, tris, rays[i]);
+                ASSERT_TRUE(testkit::same_hit(closest[i], want))
+                    << l.name << ", packet variant " << v << ", " << c.name << ": " << testkit::describe(rays[i]);
+                ASSERT_EQ(any[i].found(), want_any.found()) << l.name << ", packet variant " << v << ", " << c.name
+                                                            << ", any hit: " << testkit::describe(rays[i]);
+                ++compared;
+            }
+        }
+    }
+    EXPECT_GT(compared, 10000u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Isas, LeafLanes, ::testing::Values(0, 1, 2), [](const auto& info) {

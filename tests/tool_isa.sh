@@ -7,9 +7,13 @@
 #                                       (closest and any hit, random, primary and edge-
 #                                       grazing rays, sweep and binned trees, the built-in
 #                                       scene and the bunny when KDTRAV_TEST_MESHES has it);
+#                                       so do the packet variants on every instruction set
+#                                       (packets of random rays and of primary tiles);
 #                                       unknown and unsupported names are refused
 #   tool_isa.sh KDTRAV WORKDIR symbols  in the linked binary, only the ISA copies' own
-#                                       functions (kdtrav::tool::avx2::, ::avx512::) use
+#                                       functions (kdtrav::tool::avx2::, ::avx512::, and the
+#                                       packet walks instantiated with their lane types,
+#                                       kdtrav::detail::avx2::Lanes, ::avx512::Lanes) use
 #                                       AVX registers or VEX/EVEX encodings: no shared inline
 #                                       function was taken from a wider copy
 set -euo pipefail
@@ -54,6 +58,22 @@ hits)
         done
       done
     done
+    # The packet variants' walks on every instruction set, in packets of random rays (mixed
+    # octants) and of primary rays in tiles (coherent: every lane of the wide ISAs busy).
+    "$kdtrav" rays "$mesh" --kind primary --count 40000 --order tiles -o tiles.bin >/dev/null
+    for rays in random tiles; do
+      for any in "" --any-hit; do
+        "$kdtrav" trace "$mesh" --rays $rays.bin -o reference.hits --variant recursive-direction $any >/dev/null
+        for variant in packet-4 packet-8 packet-16 packet-entry-8 packet-shaft-16 packet-omni-16; do
+          for isa in $isas; do
+            "$kdtrav" trace "$mesh" --rays $rays.bin -o isa.hits --variant $variant --isa $isa $any >/dev/null
+            cmp -s reference.hits isa.hits ||
+              { echo "FAIL: $mesh $rays $any: $variant on $isa differs from recursive-direction"; exit 1; }
+            compared=$((compared + 1))
+          done
+        done
+      done
+    done
   done
   echo "$compared hit files compared, all identical"
   # A name that is not an instruction set is a usage error; a set the CPU lacks a failure.
@@ -73,7 +93,9 @@ symbols)
   objdump -d -C --no-show-raw-insn "$kdtrav" | awk '
     /^[0-9a-f]+ <.*>:$/ { name = substr($0, index($0, "<") + 1); sub(/>:$/, "", name); next }
     name != "" && ($0 ~ /%[yz]mm|%k[0-7]/ || $0 ~ /^ *[0-9a-f]+:\tv[a-z]/) { print name; name = "" }' >wide.txt
-  grep -v -E '(^| )kdtrav::tool::(avx2|avx512)::' wide.txt >outside.txt || true
+  # A function with a wide lane type among its template arguments exists only in the wide
+  # copies (the packet walks the library keeps out of line), so no baseline code calls it.
+  grep -v -E '(^| )kdtrav::tool::(avx2|avx512)::|kdtrav::detail::(avx2|avx512)::Lanes' wide.txt >outside.txt || true
   echo "$(wc -l <wide.txt) functions with AVX code, $(wc -l <outside.txt) outside the ISA copies"
   if [ -s outside.txt ]; then
     echo "FAIL: AVX code outside kdtrav::tool::avx2/avx512 (a wider copy of a shared function was linked):"
@@ -81,6 +103,8 @@ symbols)
     exit 1
   fi
   grep -q -E '(^| )kdtrav::tool::avx512::' wide.txt || { echo "FAIL: no AVX-512 copy in the binary"; exit 1; }
+  grep -q -E 'walk_packet<16u.*kdtrav::detail::avx512::Lanes' wide.txt ||
+    { echo "FAIL: no AVX-512 copy of the 16-lane packet walk in the binary"; exit 1; }
   ;;
 *) echo "tool_isa.sh: unknown mode $mode (hits symbols)" >&2; exit 2 ;;
 esac

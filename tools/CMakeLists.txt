@@ -44,28 +44,15 @@ target_compile_options(kdtrav_tool PRIVATE -Wall -Wextra -Werror)
 # `build/kdtrav`, not `build/tools/kdtrav`.
 set_target_properties(kdtrav_tool PROPERTIES OUTPUT_NAME kdtrav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Instruction-set dispatch (isa.hpp): leafblock-direction's leaf loop (trace_isa.cpp)
-# compiled once per instruction set, each an object library of its own with its -m flag
-# (never -mfma; -ffp-contract=off comes with kdtrav), chosen at run time. Elsewhere than on
-# x86-64 only the baseline copy is built. The baseline copy comes first: the triangle
-# test's exact fallback is noinline, so every copy also emits it as a shared (weak)
-# function, and the linker keeps the first one, which must not use AVX
-# (tests/tool_isa.sh symbols fails when it does: with the baseline copy last it did).
-set(KDTRAV_TOOL_ISAS "sse2|kdtrav::detail::BaselineLanes|")
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  list(APPEND KDTRAV_TOOL_ISAS "avx2|kdtrav::detail::avx2::Lanes|-mavx2" "avx512|kdtrav::detail::avx512::Lanes|-mavx512f")
-  target_compile_definitions(kdtrav_tool PRIVATE KDTRAV_TOOL_WIDE_ISAS=1)
-endif()
-foreach(entry IN LISTS KDTRAV_TOOL_ISAS)
-  string(REPLACE "|" ";" fields "${entry}")
-  list(GET fields 0 isa)
-  list(GET fields 1 lanes)
-  list(GET fields 2 flag)
-  add_library(kdtrav_isa_${isa} OBJECT trace_isa.cpp)
-  target_link_libraries(kdtrav_isa_${isa} PRIVATE kdtrav)
-  target_compile_definitions(kdtrav_isa_${isa} PRIVATE KDTRAV_TOOL_ISA=${isa} KDTRAV_TOOL_LANES=${lanes})
-  target_compile_options(kdtrav_isa_${isa} PRIVATE -Wall -Wextra -Werror ${flag})
-  target_sources(kdtrav_tool PRIVATE $<TARGET_OBJECTS:kdtrav_isa_${isa}>)
+# Instruction-set dispatch (isa.hpp): leafblock-direction's leaf loop and the packet
+# variants' walks (trace_isa.cpp) compiled once per instruction set of cmake/isas.cmake,
+# each an object library of its own with its -m flag, chosen at run time.
+include(${PROJECT_SOURCE_DIR}/cmake/isas.cmake)
+kdtrav_add_isa_objects(kdtrav_isa trace_isa.cpp kdtrav_tool KDTRAV_TOOL)
+# The per-ISA copies include packet_groups.hpp from here.
+foreach(entry IN LISTS KDTRAV_ISAS)
+  string(REGEX REPLACE "\\|.*" "" isa "${entry}")
+  target_include_directories(kdtrav_isa_${isa} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 
 # `kdtrav verify` (cmd_verify.cpp) links the exact oracle when verify/ built it

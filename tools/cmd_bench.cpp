@@ -544,8 +544,9 @@ int cmd_bench(const std::vector<std::string>& args) {
         "--packets W runs packet-W besides the --variant set, whose default becomes recursive-direction (the\n"
         "reference every packet lane must equal bit for bit); --variant all runs every variant once.\n"
         "Packets are consecutive rays: --order tiles makes primary-ray packets coherent; random rays are not.\n"
-        "--isa sse2,avx2,avx512 times leafblock-direction once per instruction set (its leaf loop is 4, 8 or 16\n"
-        "lanes wide), each row compared with the reference like any other; the other variants have one build.\n"
+        "--isa sse2,avx2,avx512 times leafblock-direction and the packet variants once per instruction set (the\n"
+        "leaf loop and the packet classification are 4, 8 or 16 lanes wide), each row compared with the\n"
+        "reference like any other; the other variants have one build.\n"
         "--threads N traces kdtrav's timed passes on N threads (cpu Mrays/s then counts the CPU time of all of\n"
         "them; wall Mrays/s shows the scaling); builds, the statistics pass and Embree stay on one thread."};
     const ParsedArgs parsed = parse_args(spec, args);

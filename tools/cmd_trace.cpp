@@ -68,7 +68,8 @@ int cmd_trace(const std::vector<std::string>& args) {
         t.add_row({"malformed rays (misses)", count(malformed) + ", the first is ray " + count(first_malformed)});
     t.add_row({"variant", variant + (query == Query::any_hit ? ", any hit" : ", closest hit")});
     t.add_row({"threads", count(threads)});
-    t.add_row({"instruction set", std::string(isa_name(isa)) + " (leafblock-direction's leaf loop)"});
+    t.add_row({"instruction set",
+               std::string(isa_name(isa)) + " (leafblock-direction's leaf loop, the packet variants' lanes)"});
     t.add_row({"build time", input.from_image() ? "none (tree image)" : fixed(scene.build_seconds, 3) + " s wall"});
     t.add_row({"trace time", fixed(seconds.cpu, 3) + " s CPU, " + fixed(seconds.wall, 3) + " s wall"});
     t.add_row(

@@ -13,6 +13,8 @@ namespace kdtrav::tool {
     namespace isa {                                                                                         \
     void trace_leafblocks(const LeafblockDirection::Data&, std::span<const Triangle>, std::span<const Ray>, \
                           std::span<Hit>, Query);                                                           \
+    void trace_packets(PacketShape, const PacketData&, std::span<const Triangle>, std::span<const Ray>,     \
+                       std::span<Hit>, Query);                                                              \
     }
 KDTRAV_DECLARE_ISA(sse2)
 #if defined(KDTRAV_TOOL_WIDE_ISAS)  // x86-64: tools/CMakeLists.txt builds the AVX2 and AVX-512 copies
@@ -74,7 +76,7 @@ Isa default_isa() {
 
 OptionSpec isa_option(bool many) {
     return {"--isa", "", many ? "sse2|avx2|avx512[,...]" : "sse2|avx2|avx512",
-            std::string("instruction set of leafblock-direction's leaf loop") +
+            std::string("instruction set of leafblock-direction's leaf loop and the packet variants' lanes") +
                 (many ? " (a comma list: each timed)" : "") +
                 " (default: $KDTRAV_ISA, else the widest this CPU has: " + isa_name(default_isa()) + ")"};
 }
@@ -109,6 +111,18 @@ void trace_leafblocks(Isa isa, const LeafblockDirection::Data& data, std::span<c
         case Isa::avx512: return avx512::trace_leafblocks(data, triangles, rays, hits, query);
 #endif
         default: return sse2::trace_leafblocks(data, triangles, rays, hits, query);
+    }
+}
+
+void trace_packets(Isa isa, PacketShape shape, const PacketData& data, std::span<const Triangle> triangles,
+                   std::span<const Ray> rays, std::span<Hit> hits, Query query) {
+    require_supported(isa, "trace");
+    switch (isa) {
+#if defined(KDTRAV_TOOL_WIDE_ISAS)
+        case Isa::avx2: return avx2::trace_packets(shape, data, triangles, rays, hits, query);
+        case Isa::avx512: return avx512::trace_packets(shape, data, triangles, rays, hits, query);
+#endif
+        default: return sse2::trace_packets(shape, data, triangles, rays, hits, query);
     }
 }
 

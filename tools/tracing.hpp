@@ -15,6 +15,7 @@
 #include "errors.hpp"
 #include "isa.hpp"
 #include "kdtrav/kdtrav.hpp"
+#include "packet_groups.hpp"
 #include "scene.hpp"
 #include "stopwatch.hpp"
 
@@ -63,27 +64,13 @@ constexpr std::size_t group_size() {
 
 // Traces rays[i] into hits[i] with the triangle intersector; the tight loop every
 // command times. Observer is NullObserver for timed passes. A packet variant traces
-// consecutive groups of V::lanes rays as one packet each (so the ray order decides how
-// coherent its packets are); a short last group is padded with malformed rays, which
-// miss and whose hits are dropped, so every ray goes through trace_packet. A stream
-// variant traces the whole span as one stream (trace_stream).
-inline constexpr Ray kPaddingRay{{0, 0, 0}, {1, 0, 0}, 1.0f, 0.0f};  // tmin > tmax: malformed, a miss
-
+// consecutive groups of V::lanes rays as one packet each (trace_in_packets,
+// packet_groups.hpp). A stream variant traces the whole span as one stream (trace_stream).
 template <class V, Query Q, class Observer>
 void trace_rays(const typename V::Data& data, std::span<const Triangle> triangles, std::span<const Ray> rays,
                 std::span<Hit> hits, Observer& observer) {
     if constexpr (PacketVariant<V>) {
-        constexpr std::size_t n = V::lanes;
-        std::size_t i = 0;
-        for (; i + n <= rays.size(); i += n)
-            trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(rays.data() + i, n),
-                               std::span<Hit, n>(hits.data() + i, n), observer);
-        if (i == rays.size()) return;
-        Ray tail[n];
-        Hit tail_hits[n];
-        for (std::size_t k = 0; k < n; ++k) tail[k] = i + k < rays.size() ? rays[i + k] : kPaddingRay;
-        trace_packet<V, Q>(data, triangles, std::span<const Ray, n>(tail), std::span<Hit, n>(tail_hits), observer);
-        std::copy(tail_hits, tail_hits + (rays.size() - i), hits.begin() + static_cast<std::ptrdiff_t>(i));
+        trace_in_packets<V, Q>(data, triangles, rays, hits, observer);
     } else if constexpr (StreamVariant<V>) {
         if (trace_stream<V, Q>(data, triangles, rays, hits, observer) != Status::ok)
             throw Failure("internal error: fewer hits than rays for " + std::string(V::name));
@@ -92,13 +79,16 @@ void trace_rays(const typename V::Data& data, std::span<const Triangle> triangle
     }
 }
 
-// trace_rays with NullObserver, with the leaf loop compiled for `isa` where V has one per
-// instruction set (kPerIsa), V's one build otherwise.
+// trace_rays with NullObserver, with the leaf loop (leafblock-direction) or the packet walk
+// (packet-N, packet-entry-N, packet-shaft-N, packet-omni-N) compiled for `isa` where V has
+// one per instruction set (kPerIsa), V's one build otherwise.
 template <class V, Query Q>
 void trace_rays_isa(Isa isa, const typename V::Data& data, std::span<const Triangle> triangles,
                     std::span<const Ray> rays, std::span<Hit> hits) {
-    if constexpr (kPerIsa<V>) {
+    if constexpr (std::is_same_v<V, LeafblockDirection>) {
         trace_leafblocks(isa, data, triangles, rays, hits, Q);
+    } else if constexpr (kPerIsa<V>) {
+        trace_packets(isa, {V::lanes, V::walk}, data, triangles, rays, hits, Q);
     } else {
         NullObserver observer;
         trace_rays<V, Q>(data, triangles, rays, hits, observer);

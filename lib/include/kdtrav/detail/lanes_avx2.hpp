@@ -50,11 +50,29 @@ KDTRAV_INLINE Mask8 positive(Float8 a) { return {_mm256_cmp_ps(a.v, _mm256_setze
 // Bit i: lane i is set.
 KDTRAV_INLINE unsigned bits(Mask8 a) { return static_cast<unsigned>(_mm256_movemask_ps(a.m)); }
 
+// The packet classification's operations (lanes_sse2.hpp): vminps/vmaxps return the
+// second operand when the comparison is false, as minps/maxps do.
+KDTRAV_INLINE void store(float* p, Float8 a) { _mm256_storeu_ps(p, a.v); }
+KDTRAV_INLINE Float8 operator/(Float8 a, Float8 b) { return Float8(_mm256_div_ps(a.v, b.v)); }
+KDTRAV_INLINE Float8 min_of(Float8 a, Float8 b) { return Float8(_mm256_min_ps(a.v, b.v)); }
+KDTRAV_INLINE Float8 max_of(Float8 a, Float8 b) { return Float8(_mm256_max_ps(a.v, b.v)); }
+KDTRAV_INLINE Mask8 at_most(Float8 a, Float8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
+KDTRAV_INLINE Mask8 is_nan(Float8 a) { return {_mm256_cmp_ps(a.v, a.v, _CMP_UNORD_Q)}; }
+KDTRAV_INLINE Float8 select(Mask8 m, Float8 yes, Float8 no) { return Float8(_mm256_blendv_ps(no.v, yes.v, m.m)); }
+KDTRAV_INLINE Float8 finite_or_max(Float8 a) {
+    const __m256i b = _mm256_castps_si256(a.v);
+    const __m256i inf =
+        _mm256_cmpeq_epi32(_mm256_and_si256(b, _mm256_set1_epi32(0x7FFFFFFF)), _mm256_set1_epi32(0x7F800000));
+    return Float8(_mm256_castsi256_ps(_mm256_add_epi32(b, inf)));
+}
+
 // Eight consecutive lanes of the leaf blocks: the same row of two blocks (the layout stays
 // the four-lane one, so every instruction set reads the same prepared data).
 struct Lanes {
     using Float = Float8;
     static constexpr std::uint32_t kWidth = 8;
+    // Lanes::kWidth floats from p (any alignment), for the packet classification.
+    KDTRAV_INLINE static Float8 load(const float* p) { return Float8(_mm256_loadu_ps(p)); }
     KDTRAV_INLINE static Float8 row(const TriangleBlock* blocks, int row) {
         return Float8(_mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(blocks[0].rows[row])),
                                            _mm_load_ps(blocks[1].rows[row]), 1));

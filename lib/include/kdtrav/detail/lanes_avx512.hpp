@@ -52,10 +52,32 @@ KDTRAV_INLINE Mask16 positive(Float16 a) { return {_mm512_cmp_ps_mask(a.v, _mm51
 // Bit i: lane i is set.
 KDTRAV_INLINE unsigned bits(Mask16 a) { return a.m; }
 
+// The packet classification's operations (lanes_sse2.hpp): vminps/vmaxps return the
+// second operand when the comparison is false, as minps/maxps do.
+KDTRAV_INLINE void store(float* p, Float16 a) { _mm512_storeu_ps(p, a.v); }
+KDTRAV_INLINE Float16 operator/(Float16 a, Float16 b) { return Float16(_mm512_div_ps(a.v, b.v)); }
+// The zero-masking forms with every lane kept are vminps/vmaxps themselves; the unmasked
+// intrinsics pass GCC 12 an undefined source that -Wmaybe-uninitialized flags.
+KDTRAV_INLINE Float16 min_of(Float16 a, Float16 b) { return Float16(_mm512_maskz_min_ps(0xFFFF, a.v, b.v)); }
+KDTRAV_INLINE Float16 max_of(Float16 a, Float16 b) { return Float16(_mm512_maskz_max_ps(0xFFFF, a.v, b.v)); }
+KDTRAV_INLINE Mask16 at_most(Float16 a, Float16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)}; }
+KDTRAV_INLINE Mask16 is_nan(Float16 a) { return {_mm512_cmp_ps_mask(a.v, a.v, _CMP_UNORD_Q)}; }
+KDTRAV_INLINE Float16 select(Mask16 m, Float16 yes, Float16 no) {
+    return Float16(_mm512_mask_blend_ps(m.m, no.v, yes.v));
+}
+KDTRAV_INLINE Float16 finite_or_max(Float16 a) {  // one below where the lane is +-inf
+    const __m512i b = _mm512_castps_si512(a.v);
+    const __mmask16 inf =
+        _mm512_cmpeq_epi32_mask(_mm512_and_si512(b, _mm512_set1_epi32(0x7FFFFFFF)), _mm512_set1_epi32(0x7F800000));
+    return Float16(_mm512_castsi512_ps(_mm512_mask_sub_epi32(b, inf, b, _mm512_set1_epi32(1))));
+}
+
 // Sixteen consecutive lanes of the leaf blocks: the same row of four blocks.
 struct Lanes {
     using Float = Float16;
     static constexpr std::uint32_t kWidth = 16;
+    // Lanes::kWidth floats from p (any alignment), for the packet classification.
+    KDTRAV_INLINE static Float16 load(const float* p) { return Float16(_mm512_loadu_ps(p)); }
     KDTRAV_INLINE static Float16 row(const TriangleBlock* blocks, int row) {
         __m512 v = _mm512_castps128_ps512(_mm_load_ps(blocks[0].rows[row]));
         v = _mm512_insertf32x4(v, _mm_load_ps(blocks[1].rows[row]), 1);

@@ -57,11 +57,33 @@ KDTRAV_INLINE Mask4 positive(Float4 a) { return {_mm_cmpgt_ps(a.v, _mm_setzero_p
 // Bit i: lane i is set.
 KDTRAV_INLINE unsigned bits(Mask4 a) { return static_cast<unsigned>(_mm_movemask_ps(a.m)); }
 
+// The packet classification's operations (detail/packet_crossing.hpp): unaligned stores
+// (loads: Lanes::load), the division, minps/maxps (exactly `a < b ? a : b` and `a > b ? a : b`, NaN
+// and signed zeros included: Intel's definition returns the second operand when the
+// comparison is false), the ordered a <= b, a NaN test, a select, and finite_or_max's
+// integer step of +-inf (float_bounds.hpp).
+KDTRAV_INLINE void store(float* p, Float4 a) { _mm_storeu_ps(p, a.v); }
+KDTRAV_INLINE Float4 operator/(Float4 a, Float4 b) { return Float4(_mm_div_ps(a.v, b.v)); }
+KDTRAV_INLINE Float4 min_of(Float4 a, Float4 b) { return Float4(_mm_min_ps(a.v, b.v)); }
+KDTRAV_INLINE Float4 max_of(Float4 a, Float4 b) { return Float4(_mm_max_ps(a.v, b.v)); }
+KDTRAV_INLINE Mask4 at_most(Float4 a, Float4 b) { return {_mm_cmple_ps(a.v, b.v)}; }
+KDTRAV_INLINE Mask4 is_nan(Float4 a) { return {_mm_cmpunord_ps(a.v, a.v)}; }
+KDTRAV_INLINE Float4 select(Mask4 m, Float4 yes, Float4 no) {
+    return Float4(_mm_or_ps(_mm_and_ps(m.m, yes.v), _mm_andnot_ps(m.m, no.v)));
+}
+KDTRAV_INLINE Float4 finite_or_max(Float4 a) {  // the comparison is -1 where the lane is +-inf
+    const __m128i b = _mm_castps_si128(a.v);
+    const __m128i inf = _mm_cmpeq_epi32(_mm_and_si128(b, _mm_set1_epi32(0x7FFFFFFF)), _mm_set1_epi32(0x7F800000));
+    return Float4(_mm_castsi128_ps(_mm_add_epi32(b, inf)));
+}
+
 // What the leaf test is instantiated with: the lane type, its width, and a row of that
 // many consecutive lanes of the leaf blocks (here one block's row: one aligned load).
 struct Lanes {
     using Float = Float4;
     static constexpr std::uint32_t kWidth = 4;
+    // Lanes::kWidth floats from p (any alignment), for the packet classification.
+    KDTRAV_INLINE static Float4 load(const float* p) { return Float4(_mm_loadu_ps(p)); }
     KDTRAV_INLINE static Float4 row(const TriangleBlock* blocks, int row) {
         return Float4(_mm_load_ps(blocks->rows[row]));
     }

@@ -76,6 +76,16 @@ KDTRAV_INLINE auto opposite(const FilteredLanes<F>& a, const FilteredLanes<F>& b
     return a.certain & b.certain & (positive(a.value) ^ positive(b.value));
 }
 
+// intersect()'s miss rule on lanes, from the sheared vertices a, b, c of a triangle: bit i
+// is set where two of the three filtered sides have certain opposite signs.
+template <class F>
+KDTRAV_INLINE unsigned miss_rule(const ShearedLanes<F>& a, const ShearedLanes<F>& b, const ShearedLanes<F>& c) {
+    const auto su = filtered_side<ProvenEdgeFilter>(c, b);
+    const auto sw = filtered_side<ProvenEdgeFilter>(b, a);
+    const auto sv = filtered_side<ProvenEdgeFilter>(a, c);
+    return bits(opposite(su, sw) | opposite(sv, su) | opposite(sv, sw));
+}
+
 // The per-ray constants of the reject: the origin and the vertices' rows picked in the
 // shear's axis order (kx, ky, kz), so that the lanes' shear indexes 0, 1, 2.
 template <class Lanes>
@@ -91,11 +101,7 @@ public:
     // Bit i: lane i of the Lanes::kWidth / 4 blocks from `b` is certainly a miss of
     // intersect(), by its miss rule.
     KDTRAV_INLINE unsigned misses(const TriangleBlock* b) const {
-        const ShearedLanes<F> a = sheared(b, 0), v1 = sheared(b, 1), c = sheared(b, 2);
-        const auto su = filtered_side<ProvenEdgeFilter>(c, v1);
-        const auto sw = filtered_side<ProvenEdgeFilter>(v1, a);
-        const auto sv = filtered_side<ProvenEdgeFilter>(a, c);
-        return bits(opposite(su, sw) | opposite(sv, su) | opposite(sv, sw));
+        return miss_rule(sheared(b, 0), sheared(b, 1), sheared(b, 2));
     }
 
 private:

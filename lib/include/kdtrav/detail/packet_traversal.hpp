@@ -33,8 +33,12 @@
 // its single-ray traversal enters. Stack bound: pending entries are far children of
 // distinct ancestors, so at most tree.depth of them.
 //
-// The classification at inner nodes runs four lanes at a time with SSE2 on x86-64
-// (detail/packet_crossing_sse2.hpp); the portable loops are what the Cortex-M build runs.
+// The classification at inner nodes runs on the SIMD lanes of an instruction set (Simd:
+// detail::BaselineLanes, SSE2 on x86-64, for the registry's variants; the tool compiles the
+// walks for AVX2 and AVX-512 too, tools/isa.hpp) through detail/packet_crossing.hpp; the
+// portable loops (Simd = NoLanes) are what the Cortex-M build runs. Every function here
+// that is not inlined has Simd among its template arguments, so code compiled for a wider
+// instruction set never shares a symbol with the baseline's.
 #pragma once
 #include <bit>
 #include <cstdint>
@@ -42,33 +46,22 @@
 #include <type_traits>
 #include <utility>
 
-#include "kdtrav/detail/packet_crossing_sse2.hpp"
+#include "kdtrav/detail/packet_crossing.hpp"
+#include "kdtrav/detail/packet_leaf.hpp"
 #include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/detail/stacks.hpp"
 
+// The functions kept out of line (walk_packet, shaft_reaches_primitives) inline everything
+// they call but what the library itself keeps out of line: so a translation unit compiled
+// for a wider instruction set (tools/trace_isa.cpp) emits no out-of-line copy of a shared
+// inline function that the baseline code could be linked to.
+#if defined(__GNUC__) || defined(__clang__)
+#define KDTRAV_PACKET_FLATTEN [[gnu::flatten]]
+#else
+#define KDTRAV_PACKET_FLATTEN
+#endif
+
 namespace kdtrav::detail {
-
-// One bit per lane; packets have at most 32 lanes.
-using LaneMask = std::uint32_t;
-
-template <std::uint32_t Lanes>
-inline constexpr LaneMask kAllLanes = Lanes == 32 ? ~LaneMask{0} : (LaneMask{1} << Lanes) - 1;
-
-// Calls f(lane) for every set bit of mask, lowest lane first.
-template <class F>
-KDTRAV_INLINE constexpr void for_each_lane(LaneMask mask, F&& f) {
-    while (mask) {
-        f(static_cast<std::uint32_t>(std::countr_zero(mask)));
-        mask &= mask - 1;
-    }
-}
-
-// The parameter intervals of every lane of a packet at one node.
-template <std::uint32_t Lanes>
-struct LaneIntervals {
-    float t0[Lanes];
-    float t1[Lanes];
-};
 
 // The per-lane values of RayPrecomputed, one array per axis, so that the lane loops read
 // consecutive floats.
@@ -239,27 +232,29 @@ KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_portable(const PacketR
     return c;
 }
 
-// cross_split for every lane: SSE2 four lanes at a time on x86-64
-// (detail/packet_crossing_sse2.hpp), the portable loop elsewhere; the same bits either way.
-template <std::uint32_t Lanes>
+// cross_split for every lane: on the widest lanes of Simd's instruction set whose width
+// divides the packet (detail/packet_crossing.hpp; SSE2, AVX2 or AVX-512), the portable loop
+// where there are none (NoLanes: the Cortex-M4F build); the same bits either way.
+template <class Simd, std::uint32_t Lanes>
 KDTRAV_INLINE PacketCrossing<Lanes> cross_split_lanes(const PacketRays<Lanes>& rays, const Node& node,
                                                       const LaneIntervals<Lanes>& t, LaneMask active) {
-#if defined(KDTRAV_PACKET_SSE2)
-    if constexpr (Lanes % 4 == 0) {
+    using L = CrossingLanes<Simd, Lanes>;
+    if constexpr (SimdLanes<L>) {
         const int a = node.axis();
         PacketCrossing<Lanes> c;
-        for (std::uint32_t k = 0; k < Lanes; k += 4) {
-            const Crossing4 q = cross_split_4(node.split(), rays.org[a] + k, rays.inv_dir[a] + k, rays.divisor[a] + k,
-                                              t.t0 + k, t.t1 + k, c.near_t1 + k, c.far_t0 + k);
+        for (std::uint32_t k = 0; k < Lanes; k += L::kWidth) {
+            const CrossingBits q =
+                cross_split_simd<L>(node.split(), rays.org[a] + k, rays.inv_dir[a] + k, rays.divisor[a] + k, t.t0 + k,
+                                    t.t1 + k, c.near_t1 + k, c.far_t0 + k);
             c.near |= q.near << k;
             c.far |= q.far << k;
         }
         c.near &= active;
         c.far &= active;
         return c;
+    } else {
+        return cross_split_portable(rays, node, t, active);
     }
-#endif
-    return cross_split_portable(rays, node, t, active);
 }
 
 // OMNIDIRECTIONAL PACKETS (survey section 4.7). Reshetov ("Omnidirectional ray tracing
@@ -311,10 +306,10 @@ struct OmniStep {
 
 // negative: the lanes whose direction has the sign bit on the node's axis, i.e. whose
 // near child (cross_split's) is the right one.
-template <std::uint32_t Lanes>
+template <class Simd, std::uint32_t Lanes>
 KDTRAV_INLINE OmniStep<Lanes> omni_step(const PacketRays<Lanes>& rays, LaneMask negative, const Node& node,
                                         std::uint32_t index, const LaneIntervals<Lanes>& t, LaneMask active) {
-    const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+    const PacketCrossing<Lanes> c = cross_split_lanes<Simd>(rays, node, t, active);
     const LaneMask both = c.near & c.far;
     const bool right_first = std::popcount(both & negative) > std::popcount(both & ~negative);
     const LaneMask near_first = right_first ? negative : ~negative;  // lanes whose near child is `first`
@@ -509,10 +504,11 @@ struct IgnoreEmptyLeaves {
 // calling on_empty(leaf, node) for each empty leaf on the way.
 // Pending nodes are far children of distinct ancestors: at most StackCapacity of them
 // (12 bytes each; not inlined, so that the four calls of a search share one such array).
-template <std::uint32_t StackCapacity, class OnEmpty = IgnoreEmptyLeaves>
-KDTRAV_NOINLINE bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h, const bool negative[3],
-                                              std::uint32_t index, ShaftBounds b, std::uint32_t& budget,
-                                              OnEmpty on_empty = {}) {
+template <std::uint32_t StackCapacity, class Simd, class OnEmpty = IgnoreEmptyLeaves>
+KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN bool shaft_reaches_primitives(const TreeView& tree, const PacketHull& h,
+                                                                    const bool negative[3], std::uint32_t index,
+                                                                    ShaftBounds b, std::uint32_t& budget,
+                                                                    OnEmpty on_empty = {}) {
     struct Pending {
         std::uint32_t node;
         ShaftBounds b;
@@ -552,7 +548,8 @@ inline constexpr std::uint32_t kNoEntry = ~std::uint32_t{0};
 // the nodes its probes visited; with Report, left_out(leaf, node, lanes) for each empty
 // leaf of a side it leaves out, with the lanes whose interval there is not empty (a
 // superset of the leaves each of them would enter: Lemma 3), and for an empty entry leaf.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, bool Report, class Pass, class Probed, class LeftOut>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Simd, bool Report, class Pass, class Probed,
+          class LeftOut>
 KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<Lanes>& rays, LaneIntervals<Lanes>& t,
                                         LaneMask& active, const bool negative[3], std::uint32_t index, Pass&& pass,
                                         Probed&& probed, LeftOut&& left_out) {
@@ -568,7 +565,7 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
     const auto leave_out = [&](std::uint32_t side, const ShaftBounds& sb, LaneMask lanes) {
         if constexpr (Report) {
             std::uint32_t again = kShaftProbeBudget;
-            shaft_reaches_primitives<StackCapacity>(
+            shaft_reaches_primitives<StackCapacity, Simd>(
                 tree, h, negative, side, sb, again,
                 [&](std::uint32_t leaf, const Node& n) { left_out(leaf, n, lanes); });
         }
@@ -585,15 +582,15 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
         const bool clip = s.near && s.far;
         bool near = s.near, far = s.far;
         if (clip) {
-            near = shaft_reaches_primitives<StackCapacity>(tree, h, negative, near_child, s.near_b, budget);
-            far = shaft_reaches_primitives<StackCapacity>(tree, h, negative, far_child, s.far_b, budget);
+            near = shaft_reaches_primitives<StackCapacity, Simd>(tree, h, negative, near_child, s.near_b, budget);
+            far = shaft_reaches_primitives<StackCapacity, Simd>(tree, h, negative, far_child, s.far_b, budget);
         }
         if (near && far) return done(index);
         if (!clip) {
             if (!near && !far) return done(kNoEntry);
             pass(index, active, false);
         } else {
-            const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+            const PacketCrossing<Lanes> c = cross_split_lanes<Simd>(rays, node, t, active);
             if (!near) leave_out(near_child, s.near_b, c.near);
             if (!far) leave_out(far_child, s.far_b, c.far);
             if (!near && !far) return done(kNoEntry);
@@ -614,13 +611,13 @@ KDTRAV_INLINE std::uint32_t shaft_entry(const TreeView& tree, const PacketRays<L
 // their parent's classification again, from the same intervals (so the same bits), gives
 // them their near interval in e's node (t) and their far one in its sibling, which is
 // pushed for them.
-template <std::uint32_t Lanes, class Entry, class Push>
+template <class Simd, std::uint32_t Lanes, class Entry, class Push>
 KDTRAV_INLINE void defer_sibling(const TreeView& tree, const PacketRays<Lanes>& rays, const Entry& e, LaneMask m,
                                  LaneIntervals<Lanes>& t, Push&& push) {
     const LaneMask reversed = e.deferral.reversed & m;
     const std::uint32_t parent = e.deferral.parent;
     const Node node = tree.nodes[parent];
-    const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, e.t, reversed);
+    const PacketCrossing<Lanes> c = cross_split_lanes<Simd>(rays, node, e.t, reversed);
     Entry sibling{e.node == parent + 1 ? node.right_child() : parent + 1, reversed, {}, {parent, 0}};
     for (std::uint32_t i = 0; i < Lanes; ++i) {
         sibling.t.t0[i] = c.far_t0[i];
@@ -639,15 +636,21 @@ KDTRAV_INLINE void defer_sibling(const TreeView& tree, const PacketRays<Lanes>& 
 // the lowest lane of `needed`. `negative` is the octant group's direction signs (unused
 // by the omnidirectional walk, whose lanes have their own). The walk starts at `start`
 // (a shaft's entry node, with the lanes' intervals t there) or at entry_node's node.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
-KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays, const bool negative[3],
-                                 Context* const* lanes, LaneIntervals<Lanes> t, LaneMask active, LaneMask needed,
-                                 std::uint32_t start = 0) {
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Simd, class Context>
+KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, const PacketRays<Lanes>& rays,
+                                                       const bool negative[3], Context* const* lanes,
+                                                       LaneIntervals<Lanes> t, LaneMask active, LaneMask needed,
+                                                       std::uint32_t start = 0) {
     using Entry = PacketEntry<Lanes, Walk>;
     constexpr bool omni = Walk == PacketWalk::omnidirectional;
     FixedStack<Entry, StackCapacity> stack;
     NullObserver no_events;  // stack depths are reported per lane below
     LaneMask live = active;  // lanes not yet finished (any-hit found, budget spent)
+    // The leaves tested across lanes (detail/packet_leaf.hpp) where the lanes have SIMD and
+    // the intersector is the triangle one; each lane on its own otherwise.
+    constexpr bool across = SimdLanes<CrossingLanes<Simd, Lanes>> && TriangleLaneContext<Context>;
+    std::conditional_t<across, PacketShear<Lanes>, NoShear> shear{};
+    if constexpr (across) for_each_lane(active, [&](std::uint32_t i) { shear.set(i, lanes[i]->test.precomputed()); });
     auto& packet = lanes[std::countr_zero(needed)]->observer;
     const auto push = [&](const Entry& e) {
         prefetch(tree.nodes.data() + e.node);
@@ -669,7 +672,7 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
             for_each_lane(active, [&](std::uint32_t i) { lanes[i]->observer.inner_node(index); });
             packet.packet_inner_node(index, active, false);
             if constexpr (omni) {
-                const OmniStep<Lanes> s = omni_step(rays, lane_negative[node.axis()], node, index, t, active);
+                const OmniStep<Lanes> s = omni_step<Simd>(rays, lane_negative[node.axis()], node, index, t, active);
                 if (s.enter == 0) {  // then no lane needs both children (omni_step's majority)
                     index = s.second;
                     t = s.second_t;
@@ -681,7 +684,7 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
                     active = s.enter;
                 }
             } else {
-                const PacketCrossing<Lanes> c = cross_split_lanes(rays, node, t, active);
+                const PacketCrossing<Lanes> c = cross_split_lanes<Simd>(rays, node, t, active);
                 const auto [near_child, far_child] = ordered_children(node, index, negative);
                 LaneMask near = c.near, far = c.far;
                 if constexpr (Walk == PacketWalk::shaft)
@@ -729,10 +732,14 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
             }
             node = tree.nodes[index];
         }
-        for_each_lane(active, [&](std::uint32_t i) {
-            lanes[i]->visit_leaf(index, node, t.t0[i], t.t1[i]);
-            if (lanes[i]->done()) live &= ~(LaneMask{1} << i);
-        });
+        if constexpr (across) {
+            live &= ~visit_leaf_across<Simd>(lanes, shear, index, node, t, active);
+        } else {
+            for_each_lane(active, [&](std::uint32_t i) {
+                lanes[i]->visit_leaf(index, node, t.t0[i], t.t1[i]);
+                if (lanes[i]->done()) live &= ~(LaneMask{1} << i);
+            });
+        }
         if ((live & needed) == 0) return;
         // The next entry some lane still needs: one whose cell may hold a hit no farther
         // than that lane's best.
@@ -748,7 +755,7 @@ KDTRAV_NOINLINE void walk_packet(const TreeView& tree, const PacketRays<Lanes>& 
                 t = e.t;
                 active = m;
                 if constexpr (omni)
-                    if ((e.deferral.reversed & m) != 0) defer_sibling(tree, rays, e, m, t, push);
+                    if ((e.deferral.reversed & m) != 0) defer_sibling<Simd>(tree, rays, e, m, t, push);
                 break;
             }
         }
@@ -791,7 +798,7 @@ private:
 // events are too. An omnidirectional group is every lane with a non-empty root interval,
 // which is rarely four or fewer; not compiling the gather for it keeps the wide walk's
 // stack alone on the call chain (the firmware's 16 KiB budget, docs/firmware.md).
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Simd, class Context>
 void walk_lanes(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& t,
                 const bool negative[3], Context* const* map, LaneMask group, LaneMask needed, std::uint32_t start) {
     if constexpr (Lanes > 4 && Walk != PacketWalk::omnidirectional) {
@@ -815,12 +822,12 @@ void walk_lanes(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                 narrow_needed |= ((needed >> i) & 1u) << k;
                 ++k;
             });
-            walk_packet<4, StackCapacity, Walk>(tree, narrow, negative, narrow_map, nt, narrow_group, narrow_needed,
-                                                start);
+            walk_packet<4, StackCapacity, Walk, Simd>(tree, narrow, negative, narrow_map, nt, narrow_group,
+                                                      narrow_needed, start);
             return;
         }
     }
-    walk_packet<Lanes, StackCapacity, Walk>(tree, rays, negative, map, t, group, needed, start);
+    walk_packet<Lanes, StackCapacity, Walk, Simd>(tree, rays, negative, map, t, group, needed, start);
 }
 
 // ADAPTIVE TILING (survey section 4.5). A shaft of many rays stops high in the tree where
@@ -831,7 +838,7 @@ void walk_lanes(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
 // from its own entry, four lanes wide, or is done when it reaches no primitive; the
 // blocks that get no deeper walk on together. The blocks' searches change no lane's
 // decisions (shaft_entry), so neither does the split.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Context>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, class Simd, class Context>
 void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
                 const bool negative[3], Context* const* map, LaneMask group, LaneMask needed) {
     auto& packet = map[std::countr_zero(needed)]->observer;
@@ -847,7 +854,7 @@ void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
     LaneIntervals<Lanes> t = root;
     LaneMask whole = group;
     const std::uint32_t entry =
-        shaft_entry<Lanes, StackCapacity, report>(tree, rays, t, whole, negative, 0, pass, probed, left_out);
+        shaft_entry<Lanes, StackCapacity, Simd, report>(tree, rays, t, whole, negative, 0, pass, probed, left_out);
     if (entry == kNoEntry) return;
     if constexpr (Lanes > 4) {
         if (!tree.nodes[entry].is_leaf()) {
@@ -859,30 +866,31 @@ void walk_shaft(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
                 }
                 LaneIntervals<Lanes> bt = t;
                 LaneMask lanes = block;
-                const std::uint32_t e = shaft_entry<Lanes, StackCapacity, report>(tree, rays, bt, lanes, negative,
-                                                                                  entry, pass, probed, left_out);
+                const std::uint32_t e = shaft_entry<Lanes, StackCapacity, Simd, report>(tree, rays, bt, lanes, negative,
+                                                                                        entry, pass, probed, left_out);
                 if (e == entry) continue;
                 whole &= ~block;
                 if (e != kNoEntry && (lanes & needed) != 0)
-                    walk_lanes<Lanes, StackCapacity, PacketWalk::shaft>(tree, rays, bt, negative, map, lanes,
-                                                                        lanes & needed, e);
+                    walk_lanes<Lanes, StackCapacity, PacketWalk::shaft, Simd>(tree, rays, bt, negative, map, lanes,
+                                                                              lanes & needed, e);
             }
         }
     }
     if ((whole & needed) != 0)
-        walk_lanes<Lanes, StackCapacity, PacketWalk::shaft>(tree, rays, t, negative, map, whole, whole & needed, entry);
+        walk_lanes<Lanes, StackCapacity, PacketWalk::shaft, Simd>(tree, rays, t, negative, map, whole, whole & needed,
+                                                                  entry);
 }
 
 // Walks one group of a packet: an octant group, or every lane of an omnidirectional one.
-template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Context>
+template <std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Simd, class Context>
 void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneIntervals<Lanes>& root,
                 const bool negative[3], Context* contexts, LaneMask group, LaneMask needed) {
     Context* map[Lanes];
     for (std::uint32_t i = 0; i < Lanes; ++i) map[i] = contexts + i;
     if constexpr (Walk == PacketWalk::shaft)
-        walk_shaft<Lanes, StackCapacity>(tree, rays, root, negative, map, group, needed);
+        walk_shaft<Lanes, StackCapacity, Simd>(tree, rays, root, negative, map, group, needed);
     else
-        walk_lanes<Lanes, StackCapacity, Walk>(tree, rays, root, negative, map, group, needed, 0);
+        walk_lanes<Lanes, StackCapacity, Walk, Simd>(tree, rays, root, negative, map, group, needed, 0);
 }
 
 // Traces the lanes of `wanted` (and whatever shares their octant groups) of a packet: each
@@ -891,7 +899,8 @@ void walk_group(const TreeView& tree, const PacketRays<Lanes>& rays, const LaneI
 // (none when null); hits[i] is its answer for every lane of `wanted` (other lanes keep a
 // miss or a partial answer). Entry search: each walk starts at its octant group's entry
 // node; shafts: at its shaft's (walk_shaft).
-template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Intersector, class Observer>
+template <Query Q, std::uint32_t Lanes, std::uint32_t StackCapacity, PacketWalk Walk, class Simd = BaselineLanes,
+          class Intersector, class Observer>
 void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const Intersector& intersector,
                  Observer* const (&lane_observers)[Lanes], LaneMask wanted, std::span<Hit, Lanes> hits) {
     PacketQuery<Q, Lanes, Intersector, Observer> query(tree, rays, intersector, lane_observers);
@@ -915,7 +924,7 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
             if (octants[i] == octants[first]) group |= LaneMask{1} << i;
         });
         const bool negative[3] = {(octants[first] & 1u) != 0, (octants[first] & 2u) != 0, (octants[first] & 4u) != 0};
-        walk_group<Lanes, StackCapacity, Walk>(tree, soa, root, negative, query.contexts, group, group & wanted);
+        walk_group<Lanes, StackCapacity, Walk, Simd>(tree, soa, root, negative, query.contexts, group, group & wanted);
         pending &= ~group;
     }
     for (std::uint32_t i = 0; i < Lanes; ++i) hits[i] = query.contexts[i].best;

@@ -43,7 +43,7 @@
 namespace kdtrav {
 
 template <std::uint32_t Lanes, std::uint32_t StackCapacity = kMaxTreeDepth,
-          detail::PacketWalk Walk = detail::PacketWalk::octant_groups>
+          detail::PacketWalk Walk = detail::PacketWalk::octant_groups, class Simd = detail::BaselineLanes>
 struct PacketT : detail::StackPreparation<StackCapacity> {
     static_assert(Lanes >= 2 && Lanes <= 32, "a packet has 2 to 32 lanes (one bit each in a LaneMask)");
     using typename detail::StackPreparation<StackCapacity>::Data;
@@ -65,8 +65,8 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
                              Observer& observer, std::span<Hit, Lanes> hits) {
         Observer* observers[Lanes];
         for (auto& o : observers) o = &observer;
-        detail::trace_lanes<Q, Lanes, StackCapacity, Walk>(d.tree, rays, intersector, observers,
-                                                           detail::kAllLanes<Lanes>, hits);
+        detail::trace_lanes<Q, Lanes, StackCapacity, Walk, Simd>(d.tree, rays, intersector, observers,
+                                                                 detail::kAllLanes<Lanes>, hits);
     }
 
     // One ray, as a lane of a packet of companions; only its lane reports events.
@@ -76,9 +76,9 @@ struct PacketT : detail::StackPreparation<StackCapacity> {
         Observer* observers[Lanes] = {};
         observers[packet.lane] = &observer;
         Hit hits[Lanes];
-        detail::trace_lanes<Q, Lanes, StackCapacity, Walk>(d.tree, std::span<const Ray, Lanes>(packet.rays),
-                                                           intersector, observers, detail::LaneMask{1} << packet.lane,
-                                                           std::span<Hit, Lanes>(hits));
+        detail::trace_lanes<Q, Lanes, StackCapacity, Walk, Simd>(
+            d.tree, std::span<const Ray, Lanes>(packet.rays), intersector, observers,
+            detail::LaneMask{1} << packet.lane, std::span<Hit, Lanes>(hits));
         return hits[packet.lane];
     }
 };
