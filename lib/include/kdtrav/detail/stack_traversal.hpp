@@ -31,10 +31,12 @@ struct DirectionClassifier {
 };
 
 // One query's walk, resumable between two node fetches: where it is (a Cursor: the node to
-// enter next and its ray interval) and the pending far children. StackTraversal::walk runs
-// it to the end at once; a stream (detail/stream_traversal.hpp) runs several of them in
-// turns, so that the fetch of one ray's next node overlaps the others' work. descend and
-// leave move a cursor the caller holds in a local, which the compiler keeps in registers.
+// enter next, its ray interval and the number of pending far children) and the pending far
+// children. StackTraversal::walk runs it to the end at once; a stream
+// (detail/stream_traversal.hpp) runs several of them in turns, so that the fetch of one ray's
+// next node overlaps the others' work. descend and leave move a cursor the caller holds in a
+// local, which the compiler keeps in registers (the stack height too: as a member next to the
+// entries it would be stored and reloaded at every push, since an entry's store might alias it).
 template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity>
 class StackWalk {
 public:
@@ -42,10 +44,11 @@ public:
     struct Cursor {
         std::uint32_t node;
         float t0, t1;
+        std::uint32_t pending;  // entries of stack_ in use
     };
 
     KDTRAV_INLINE StackWalk(const Ray& ray, TInterval interval)
-        : classify_(ray), entries_(interval.lo), at_{0, interval.lo, interval.hi} {}
+        : classify_(ray), entries_(interval.lo), at_{0, interval.lo, interval.hi, 0} {}
 
     // Where the walk stopped: the node it enters next.
     constexpr const Cursor& cursor() const { return at_; }
@@ -65,7 +68,8 @@ public:
             // The far child is usually far away in the depth-first layout; fetching it
             // now hides the cache miss its pop would take.
             prefetch(q.tree.nodes.data() + c.far_child);
-            stack_.push(entries_.far_entry(c, at.t0, at.t1), q.observer);
+            stack_[at.pending++] = entries_.far_entry(c, at.t0, at.t1);
+            q.observer.stack_depth(at.pending);
         }
         at.node = c.near_child;
         at.t1 = c.near_t1;
@@ -81,11 +85,13 @@ public:
         Entry next;
         float next_t0;
         do {
-            if (stack_.empty()) return false;
-            next = stack_.pop();
+            if (at.pending == 0) return false;
+            next = stack_[--at.pending];
             next_t0 = entries_.entry_distance(next);
         } while (next_t0 > q.best.t);
-        at = {Entries::node(next), next_t0, Entries::exit_distance(next)};
+        at.node = Entries::node(next);
+        at.t0 = next_t0;
+        at.t1 = Entries::exit_distance(next);
         return true;
     }
 
@@ -111,7 +117,7 @@ public:
 private:
     Classifier classify_;
     Entries entries_;
-    FixedStack<Entry, StackCapacity> stack_;
+    Entry stack_[StackCapacity];
     Cursor at_;
 };
 
