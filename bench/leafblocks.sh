@@ -12,8 +12,10 @@
 # Environment: KDTRAV (the tool, default <repo>/build/kdtrav), MESHES (default /tmp/meshes,
 # dragon.ply and bunny.obj), OUT (JSON and the table, default /tmp/kdtrav-leafblocks),
 # REPEAT (passes per run, default 5), RUNS (runs per ray set, default 3), PRIMARY (default 1024x1024), RANDOM_RAYS (default 524288),
-# CALLGRIND_RAYS (default 65536), DOCS (set to a results.md to splice the table in between
-# its "leafblocks:begin" and "leafblocks:end" markers).
+# CALLGRIND_RAYS (default 65536), VARIANTS (the comma list timed, default
+# recursive-direction,leafblock-direction,treelet-direction; recursive-direction first), DOCS
+# (set to a results.md to splice the table in between its "leafblocks:begin" and
+# "leafblocks:end" markers).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 kdtrav=${KDTRAV:-$repo/build/kdtrav}
@@ -24,7 +26,7 @@ PRIMARY=${PRIMARY:-1024x1024}
 RANDOM_RAYS=${RANDOM_RAYS:-524288}
 CALLGRIND_RAYS=${CALLGRIND_RAYS:-65536}
 RUNS=${RUNS:-3}
-variants=recursive-direction,leafblock-direction,treelet-direction
+variants=${VARIANTS:-recursive-direction,leafblock-direction,treelet-direction}
 mkdir -p "$OUT"
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(bench callgrind table)

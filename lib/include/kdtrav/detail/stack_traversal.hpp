@@ -13,6 +13,7 @@
 // node, so at most tree.depth of them; prepare() refuses deeper trees.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "kdtrav/detail/query_context.hpp"
 #include "kdtrav/detail/stack_entries.hpp"
@@ -20,6 +21,12 @@
 #include "kdtrav/detail/stacks.hpp"
 
 namespace kdtrav::detail {
+
+// c ? a : b by a mask: GCC compiles an integer ?: into a branch where it guesses a branch is
+// cheaper, and this one would be mispredicted as often as the crossing.
+KDTRAV_INLINE constexpr std::uint32_t pick(bool c, std::uint32_t a, std::uint32_t b) {
+    return b ^ ((a ^ b) & (0u - static_cast<std::uint32_t>(c)));
+}
 
 // Near/far by the sign of the direction (Keller 1998, Wald 2004): cross_split itself.
 struct DirectionClassifier {
@@ -37,7 +44,22 @@ struct DirectionClassifier {
 // next node overlaps the others' work. descend and leave move a cursor the caller holds in a
 // local, which the compiler keeps in registers (the stack height too: as a member next to the
 // entries it would be stored and reloaded at every push, since an entry's store might alias it).
-template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity>
+//
+// The push comes in two forms (Push). branch: the branches of survey Algorithm 2. branch_free:
+// the far entry is written above the top whether or not it is kept, and kept (the height
+// grows) iff both children are crossed; the slot exists, since at an inner node of depth k at
+// most k entries are pending (far children of distinct ancestors) and k < tree.depth <=
+// StackCapacity (prepare() refuses deeper trees). Which children a segment crosses is close to
+// a coin toss per node on incoherent rays (callgrind's branch simulation, bunny random rays:
+// the branch on "both" mispredicted 47% of the time), and there branch_free is faster
+// (harness, bunny random 1.10x); on coherent rays the branches are predicted and the
+// unconditional store costs more than they do (bunny primary 0.83x). So recursive-direction
+// keeps the branches and the streams, which are for incoherent batches, take branch_free.
+// The move to the next node keeps its branch in both: made branch-free too, it put the
+// compare on the node fetch's dependent chain and was slower.
+enum class Push : std::uint8_t { branch, branch_free };
+
+template <class Classifier, StackEntries Entries, std::uint32_t StackCapacity, Push kPush = Push::branch>
 class StackWalk {
 public:
     using Entry = typename Entries::Entry;
@@ -59,20 +81,33 @@ public:
     KDTRAV_INLINE void descend(Context& q, const RayPrecomputed& pre, const Node& node, Cursor& at) {
         q.observer.inner_node(at.node);
         const SplitCrossing c = classify_(pre, node, at.node, at.t0, at.t1);
-        if (!c.visit_near) {
-            at.node = c.far_child;
-            at.t0 = c.far_t0;
-            return;
+        if constexpr (kPush == Push::branch) {
+            if (!c.visit_near) {
+                at.node = c.far_child;
+                at.t0 = c.far_t0;
+                return;
+            }
+            if (c.visit_far) {
+                // The far child is usually far away in the depth-first layout; fetching it
+                // now hides the cache miss its pop would take.
+                prefetch(q.tree.nodes.data() + c.far_child);
+                stack_[at.pending++] = entries_.far_entry(c, at.t0, at.t1);
+                q.observer.stack_depth(at.pending);
+            }
+            at.node = c.near_child;
+            at.t1 = c.near_t1;
+        } else {
+            const bool both = c.visit_near & c.visit_far;
+            stack_[at.pending] = entries_.far_entry(c, at.t0, at.t1);
+            at.pending += both;
+            if (both) q.observer.stack_depth(at.pending);
+            at.node = c.visit_near ? c.near_child : c.far_child;
+            // The far child's prefetch as above; without a push the address is the next
+            // node's, which is fetched next anyway.
+            prefetch(q.tree.nodes.data() + pick(both, c.far_child, at.node));
+            at.t0 = c.visit_near ? at.t0 : c.far_t0;
+            at.t1 = c.visit_near ? c.near_t1 : at.t1;
         }
-        if (c.visit_far) {
-            // The far child is usually far away in the depth-first layout; fetching it
-            // now hides the cache miss its pop would take.
-            prefetch(q.tree.nodes.data() + c.far_child);
-            stack_[at.pending++] = entries_.far_entry(c, at.t0, at.t1);
-            q.observer.stack_depth(at.pending);
-        }
-        at.node = c.near_child;
-        at.t1 = c.near_t1;
     }
 
     // Visits the leaf c.node (which is `leaf`), then moves c to the next cell that may

@@ -29,7 +29,9 @@ namespace kdtrav {
 template <std::uint32_t K, std::uint32_t StackCapacity = kMaxTreeDepth>
 struct StreamT : detail::StackPreparation<StackCapacity> {
     using typename detail::StackPreparation<StackCapacity>::Data;
-    using Walk = typename RecursiveDirectionT<StackCapacity>::Walk;
+    // recursive-direction's walk with the branch-free push (detail/stack_traversal.hpp, Push).
+    using Walk = detail::StackWalk<detail::DirectionClassifier, detail::ThreeValueEntries, StackCapacity,
+                                   detail::Push::branch_free>;
 
     static constexpr std::uint32_t rays_in_flight = K;
     static constexpr const char* name = detail::NumberedName<"stream", K, 0>::value;
