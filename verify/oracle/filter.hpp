@@ -32,9 +32,14 @@ std::optional<bool> touches(const Segment& s, const Box& box, double bound_scale
 
 // False when the closed segment certainly misses the closed triangle (degenerate ones
 // included): the boxes of the two are apart, or two edge sides have certain opposite
-// signs. True when the line crosses the triangle transversally at a parameter that an
-// interval evaluation puts inside [tmin, t_stop]. Other contacts (through an edge or a
-// vertex, coplanar, at an end of the segment) are left to CGAL.
+// signs. With certain edge sides of one sign (a transversal crossing, through an edge or
+// a vertex too), the exact side of the triangle's plane at tmin and t_stop decides,
+// hits at t_stop and point segments included. With three zero edge sides (coplanar, or a
+// degenerate triangle), vertices strictly on one side of the line miss, a vertex on the
+// segment touches, a one-point triangle is decided. True also when the line crosses
+// the triangle transversally at a parameter that an interval evaluation puts inside
+// [tmin, t_stop]. Other contacts (a coplanar segment across an edge, undecided edge
+// sides) are left to CGAL.
 std::optional<bool> touches(const Segment& s, const Triangle& tri, double bound_scale = 1.0);
 
 // Whether the line o + t·d crosses the closed triangle transversally (oracle::line_crosses):

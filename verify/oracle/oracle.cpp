@@ -207,15 +207,16 @@ bool touches(const Segment& s, const Triangle& tri, Arithmetic arithmetic) {
 std::vector<std::uint32_t> touching(const Segment& s, std::span<const Triangle> triangles,
                                     std::span<const std::uint32_t> candidates, Arithmetic arithmetic) {
     std::vector<std::uint32_t> out;
-    const Piece piece = piece_of(s);
+    std::optional<Piece> piece;  // built for the first triangle the filter leaves
     for (const std::uint32_t i : candidates) {
         if (arithmetic == Arithmetic::filtered)
             if (const std::optional<bool> quick = filter::touches(s, triangles[i])) {
                 if (*quick) out.push_back(i);
                 continue;
             }
+        if (!piece) piece = piece_of(s);
         const Shape shape = shape_of(triangles[i]);
-        if (std::visit([&](const auto& p) { return piece_touches(p, shape); }, piece)) out.push_back(i);
+        if (std::visit([&](const auto& p) { return piece_touches(p, shape); }, *piece)) out.push_back(i);
     }
     return out;
 }

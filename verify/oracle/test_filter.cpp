@@ -240,6 +240,19 @@ void cross_check_parameters(std::size_t n, double bound_scale, Tally& t) {
     }
 }
 
+// The segment of a hit: t_stop at the float nearest the line's exact crossing of the
+// triangle (as a traversal's closest hit, whose t is rounded), or an ulp around it, and
+// sometimes tmin there too (a point segment).
+void stop_at_crossing(testkit::Rng& rng, Segment& s, const Triangle& tri) {
+    const std::optional<Rational> crossing = line_crossing(s.o, s.d, tri);
+    if (!crossing) return;
+    const float t = static_cast<float>(crossing->convert_to<double>());
+    if (!std::isfinite(t) || t < 0.0f) return;
+    const std::uint32_t k = rng.below(3);
+    s.t_stop = k == 0 ? t : std::nextafter(t, k == 1 ? 0.0f : kInf);
+    s.tmin = rng.chance(30) ? s.t_stop : std::min(s.tmin, s.t_stop);
+}
+
 void cross_check_segment_triangle(std::size_t n, double bound_scale, Tally& t) {
     testkit::Rng rng(4);
     for (std::size_t i = 0; i < n; ++i) {
@@ -250,7 +263,8 @@ void cross_check_segment_triangle(std::size_t n, double bound_scale, Tally& t) {
         const Vec3 targets[3] = {v[rng.below(3)], (v[0] + v[1]) * 0.5f, v[3]};
         const Vec3 target = targets[rng.below(3)];
         const Vec3 origin = rng.chance(30) ? v[3] + (v[3] - target) : random_point(rng) * (std::abs(v[0][0]) + 1.0f);
-        const Segment seg = planted_segment(rng, origin, target);
+        Segment seg = planted_segment(rng, origin, target);
+        if (rng.chance(40)) stop_at_crossing(rng, seg, tri);
         if (!well_formed(seg)) continue;
         const bool exact = touches(seg, tri, Arithmetic::exact);
         const std::optional<bool> quick = filter::touches(seg, tri, bound_scale);
