@@ -116,9 +116,9 @@ KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, co
 // An edge on the exact path: its sign and, once known, a double estimate of its exact
 // value E (relative error below 2^-51; exactly 0 when the value is 0).
 struct EdgeValue {
-    int sign = 0;
-    double estimate = 0.0;
-    bool estimated = false;
+    double estimate;
+    int sign;
+    bool estimated;
 };
 
 // t, u, v of a crossing from its three edge values E_i (all of one sign or zero, not all
@@ -165,8 +165,18 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
     // cannot all be of one sign unless all are zero: a miss either way.
     if (certainly_zero(p.dir, tri.v1 - tri.v0, tri.v2 - tri.v0)) return {};
     const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    // Every e[i] is written whole below, certain edges first: clearing the array made GCC
+    // at -Os call memset on every uncertain test, more than the rest of this function on
+    // a Cortex-M4F. An exact sign that contradicts one already known ends the test: a miss.
     EdgeValue e[3];
     int positive = 0, negative = 0;
+    const auto contradicts = [&](int sign) {  // counts the sign; true once two signs disagree
+        positive += sign > 0;
+        negative += sign < 0;
+        return positive > 0 && negative > 0;
+    };
+    for (int i = 0; i < 3; ++i)
+        if (side[i].certain && contradicts((e[i] = {0.0, side[i].value > 0.0f ? 1 : -1, false}).sign)) return {};
     bool exact = false;
     int on_ray[3] = {-1, -1, -1};  // on_line() of each vertex, once asked
     const auto vertex_on_ray = [&](int k) {
@@ -174,25 +184,23 @@ KDTRAV_COLD constexpr TriangleHit intersect_uncertain(const TrianglePrecomputed&
         return on_ray[k] == 1;
     };
     for (int i = 0; i < 3; ++i) {
+        if (side[i].certain) continue;
         // Edge i is (v[i + 2], v[i + 1]) mod 3, the one opposite v[i].
         const int f = i == 0 ? 2 : i - 1, g = i == 2 ? 0 : i + 1;
         const Vec3& first = v[f];
         const Vec3& second = v[g];
-        if (side[i].certain) {
-            e[i].sign = side[i].value > 0.0f ? 1 : -1;
-        } else if (certainly_zero(p.dir, first - p.org, second - p.org) || vertex_on_ray(f) || vertex_on_ray(g)) {
-            e[i].estimated = true;
-        } else {
-            // The sign alone: most such triangles are missed; a hit asks for the estimate
-            // (estimated_hit), which an exact zero does not need.
-            exact = true;
-            e[i].sign = exact_side(p.org, p.dir, first, second, Want::sign).sign;
-            e[i].estimated = e[i].sign == 0;
+        if (certainly_zero(p.dir, first - p.org, second - p.org) || vertex_on_ray(f) || vertex_on_ray(g)) {
+            e[i] = {0.0, 0, true};
+            continue;
         }
-        positive += e[i].sign > 0;
-        negative += e[i].sign < 0;
+        // The sign alone: most such triangles are missed; a hit asks for the estimate
+        // (estimated_hit), which an exact zero does not need.
+        exact = true;
+        const int sign = exact_side(p.org, p.dir, first, second, Want::sign).sign;
+        e[i] = {0.0, sign, sign == 0};
+        if (contradicts(sign)) return {.exact_path = true};
     }
-    if ((positive > 0 && negative > 0) || positive + negative == 0) return {.exact_path = exact};
+    if (positive + negative == 0) return {.exact_path = exact};
     return estimated_hit(p, v, e, tmin, tmax, exact);
 }
 
