@@ -50,10 +50,7 @@ public:
                 recent_[next_] = prim;
                 next_ = next_ + 1 == kRecentTests ? 0 : next_ + 1;
             }
-            const TriangleHit h = intersect(pre_, triangle_at(mesh_, prim), tmin, best.t);
-            if (!h.hit || !closer(h.t, prim, best)) return false;
-            best = {h.t, h.u, h.v, prim};
-            return true;
+            return test_into(pre_, triangle_at(mesh_, prim), prim, tmin, best);
         }
 
         // For leaf-level tests of the same triangles (detail/leaf_block_test.hpp).

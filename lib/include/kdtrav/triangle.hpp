@@ -229,4 +229,16 @@ KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, cons
     return detail::sheared_hit(p, a, b, c, detail::sheared_values(a, b, c), tmin, tmax);
 }
 
+// One primitive's test for a closest- or any-hit query: tri (primitive prim) on
+// [tmin, best.t]; a hit closer() than best is stored there. True when it was. Every leaf
+// loop (the intersector's, the leaf blocks', a packet's lanes) records hits through here,
+// so all of them share the tie-break.
+KDTRAV_INLINE constexpr bool test_into(const TrianglePrecomputed& p, const Triangle& tri, std::uint32_t prim,
+                                       float tmin, Hit& best) {
+    const TriangleHit h = intersect(p, tri, tmin, best.t);
+    if (!h.hit || !closer(h.t, prim, best)) return false;
+    best = {h.t, h.u, h.v, prim};
+    return true;
+}
+
 }  // namespace kdtrav

@@ -218,10 +218,8 @@ struct BlockQuery : QueryContext<Q, Test, Observer> {
                 const std::uint32_t prim = refs[at + lane];
                 this->observer.primitive_test(prim);
                 if (!((kept >> lane) & 1u)) continue;
-                const TriangleHit h =
-                    intersect(this->test.precomputed(), source.triangle(g, lane, prim), tmin, this->best.t);
-                if (!h.hit || !closer(h.t, prim, this->best)) continue;
-                this->best = {h.t, h.u, h.v, prim};
+                if (!test_into(this->test.precomputed(), source.triangle(g, lane, prim), prim, tmin, this->best))
+                    continue;
                 if constexpr (Q == Query::any_hit) return;
             }
         }

@@ -117,9 +117,7 @@ KDTRAV_INLINE LaneMask visit_leaf_across(Context* const* lanes, const PacketShea
             for_each_lane(group, [&](std::uint32_t i) { lanes[i]->observer.primitive_test(prim); });
             for_each_lane(kept, [&](std::uint32_t i) {
                 Context& c = *lanes[i];
-                const TriangleHit h = intersect(c.test.precomputed(), tri, c.ray.tmin, c.best.t);
-                if (!h.hit || !closer(h.t, prim, c.best)) return;
-                c.best = {h.t, h.u, h.v, prim};
+                if (!test_into(c.test.precomputed(), tri, prim, c.ray.tmin, c.best)) return;
                 if constexpr (Q == Query::any_hit) {
                     group &= ~(LaneMask{1} << i);
                     done |= LaneMask{1} << i;
