@@ -86,4 +86,11 @@ KDTRAV_INLINE CrossingBits cross_split_simd(float split, const float* org, const
     return {bits(at_most(a0, n1)), bits(at_most(f0, a1))};
 }
 
+// The lanes [0, L::kWidth) whose value a is beyond b (a > b; a NaN compares false, as the
+// scalar > does): the popped entries a lane drops (its entry beyond its best hit).
+template <class L>
+KDTRAV_INLINE std::uint32_t beyond_simd(const float* a, const float* b) {
+    return bits(exceeds(L::load(a), L::load(b)));
+}
+
 }  // namespace kdtrav::detail

@@ -27,10 +27,13 @@
 #pragma once
 #include <bit>
 #include <cstdint>
+#include <span>
 
+#include "kdtrav/detail/inline.hpp"
 #include "kdtrav/detail/leaf_block_test.hpp"
 #include "kdtrav/detail/packet_crossing.hpp"
 #include "kdtrav/detail/packet_lanes.hpp"
+#include "kdtrav/mesh.hpp"
 
 namespace kdtrav::detail {
 
@@ -89,6 +92,17 @@ KDTRAV_INLINE LaneMask lanes_missing(const PacketShear<Lanes>& s, LaneMask group
     return misses & group;
 }
 
+// A read prefetch of triangle `prim` of a mesh: a triangle soup's 36 bytes (which may
+// straddle two cache lines), an indexed mesh's vertex indices.
+KDTRAV_INLINE void prefetch_triangle(std::span<const Triangle> soup, std::uint32_t prim) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(soup.data() + prim);
+    prefetch(bytes);
+    prefetch(bytes + sizeof(Triangle) - 1);
+}
+KDTRAV_INLINE void prefetch_triangle(const IndexedMesh& mesh, std::uint32_t prim) {
+    prefetch(mesh.triangles.data() + prim);
+}
+
 // Tests leaf `index` for the lanes of `active` (contexts lanes[i], intervals t for the
 // observers); returns the lanes that are done after it (any hit: found one).
 template <class Simd, std::uint32_t Lanes, class Context>
@@ -102,6 +116,9 @@ KDTRAV_INLINE LaneMask visit_leaf_across(Context* const* lanes, const PacketShea
     const Context& lead = *lanes[std::countr_zero(active)];
     const std::uint32_t* refs = lead.tree.references.data() + node.first_reference();
     const auto& mesh = lead.test.mesh();  // the same intersector for every lane
+    // Every triangle of the leaf requested at once, so that their cache misses overlap
+    // instead of each waiting for the previous triangle's tests.
+    for (std::uint32_t j = 0; j < count; ++j) prefetch_triangle(mesh, refs[j]);
     LaneMask done = 0;
     for (LaneMask todo = active; todo != 0;) {
         const std::uint32_t order = s.order[std::countr_zero(todo)];

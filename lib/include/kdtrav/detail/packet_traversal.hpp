@@ -210,6 +210,22 @@ KDTRAV_INLINE constexpr LaneMask lane_bits(const std::int32_t (&flags)[Lanes]) {
     return m;
 }
 
+// The lanes whose a[i] > b[i]: on the widest lanes of Simd's instruction set whose width
+// divides the packet, the portable loop where there are none; the same comparison either way.
+template <class Simd, std::uint32_t Lanes>
+KDTRAV_INLINE constexpr LaneMask lanes_beyond(const float (&a)[Lanes], const float (&b)[Lanes]) {
+    using L = CrossingLanes<Simd, Lanes>;
+    LaneMask m = 0;
+    if constexpr (SimdLanes<L>) {
+        for (std::uint32_t k = 0; k < Lanes; k += L::kWidth) m |= LaneMask{beyond_simd<L>(a + k, b + k)} << k;
+    } else {
+        std::int32_t flags[Lanes];
+        for (std::uint32_t i = 0; i < Lanes; ++i) flags[i] = a[i] > b[i];
+        m = lane_bits(flags);
+    }
+    return m;
+}
+
 // The portable classification, any number of lanes.
 template <std::uint32_t Lanes>
 KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_portable(const PacketRays<Lanes>& rays, const Node& node,
@@ -646,6 +662,13 @@ KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, con
     FixedStack<Entry, StackCapacity> stack;
     NullObserver no_events;  // stack depths are reported per lane below
     LaneMask live = active;  // lanes not yet finished (any-hit found, budget spent)
+    // Each active lane's best hit distance (lanes[i]->best.t), side by side, so that a popped
+    // entry is tested for all lanes at once; refreshed after each leaf with references.
+    float best_t[Lanes] = {};
+    const auto refresh_best = [&](LaneMask m) {
+        for_each_lane(m, [&](std::uint32_t i) { best_t[i] = lanes[i]->best.t; });
+    };
+    refresh_best(active);
     // The leaves tested across lanes (detail/packet_leaf.hpp) where the lanes have SIMD and
     // the intersector is the triangle one; each lane on its own otherwise.
     constexpr bool across = SimdLanes<CrossingLanes<Simd, Lanes>> && TriangleLaneContext<Context>;
@@ -741,15 +764,13 @@ KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, con
             });
         }
         if ((live & needed) == 0) return;
+        if (node.reference_count() != 0) refresh_best(active);
         // The next entry some lane still needs: one whose cell may hold a hit no farther
         // than that lane's best.
         while (true) {
             if (stack.empty()) return;
             const Entry e = stack.pop();
-            LaneMask m = e.lanes & live;
-            for_each_lane(m, [&](std::uint32_t i) {
-                if (e.t.t0[i] > lanes[i]->best.t) m &= ~(LaneMask{1} << i);
-            });
+            const LaneMask m = e.lanes & live & ~lanes_beyond<Simd>(e.t.t0, best_t);
             if ((m & needed) != 0) {
                 index = e.node;
                 t = e.t;
