@@ -20,13 +20,13 @@ inline constexpr float kMaxCoordinate = 0x1p100f;
 inline constexpr float kMinTrustedDirection = 0x1p-100f;
 inline constexpr float kMaxTrustedDirection = 0x1p100f;
 
-constexpr bool is_finite(float x) {
-    return x == x && x != std::numeric_limits<float>::infinity() && x != -std::numeric_limits<float>::infinity();
-}
-
 // |x|, clearing the sign bit (abs(-0) = +0): one instruction (vabs.f32 on a Cortex-M4F,
 // andps on x86-64), where a compare and a conditional negation cost four on the M4F. The
 // filters call it a dozen times per triangle test.
 constexpr float abs(float x) { return __builtin_fabsf(x); }
+
+// Neither NaN (the comparison is false) nor +-inf: one comparison of |x|, where x == x and
+// two comparisons with the infinities were three (is_well_formed asks it six times a ray).
+constexpr bool is_finite(float x) { return abs(x) <= std::numeric_limits<float>::max(); }
 
 }  // namespace kdtrav

@@ -72,11 +72,19 @@ struct TInterval {
     float hi;
 };
 
+// widen_down(t, w) and widen_up(t, w) of a finite t whose magnitude |t| the caller has:
+// finite_or_max is the identity there, so these are the same operations, bit for bit.
+KDTRAV_INLINE constexpr TInterval widen_finite(float t, float mag, Widening w) {
+    const float m = mag * w.rel;
+    return {(t - m) - w.abs, (t + m) + w.abs};
+}
+
 // Widens a computed split distance to an interval containing the exact one. NaN (a ray
 // in the plane, an axis that cannot be bounded) stays NaN at both ends, which the
 // classification reads as "visit both sides" (detail/split_crossing.hpp).
 KDTRAV_INLINE constexpr TInterval widen_split_distance(float t) {
-    return {widen_down(t, kSplitDistance), widen_up(t, kSplitDistance)};
+    const float c = finite_or_max(t);
+    return widen_finite(c, magnitude(c), kSplitDistance);
 }
 
 // Maps a float to an integer whose order is the order of the floats (-0 == +0), so

@@ -21,6 +21,7 @@
 //   components are bounded like any other (RayPrecomputed divides for them).
 #pragma once
 #include <cstdint>
+#include <limits>
 #include "kdtrav/detail/inline.hpp"
 
 #include "kdtrav/box.hpp"
@@ -50,10 +51,23 @@ KDTRAV_INLINE constexpr SplitCrossing cross_widened(const RayPrecomputed& ray, i
     return c;
 }
 
+// widen_split_distance(ray.distance_to_plane(axis, plane)), bit for bit, in fewer steps: a
+// finite product (x - o) * (1/d), which is nearly every one, is widened as it is (finite_or_max
+// is the identity on it) with the magnitude the test for finiteness computed; only +-inf
+// (d = 0, an overflow) and NaN (the division's axes, a ray in the plane) take the general
+// path. The traversal's most frequent steps: every inner node, and the scene box.
+KDTRAV_INLINE constexpr TInterval split_distance(const RayPrecomputed& ray, int axis, float plane) {
+    const float t = (plane - ray.org[axis]) * ray.inv_dir[axis];
+    const float mag = abs(t);
+    if (mag <= std::numeric_limits<float>::max()) [[likely]]  // false for +-inf and NaN
+        return widen_finite(t, mag, kSplitDistance);
+    return widen_split_distance(ray.distance_to_plane(axis, plane));
+}
+
 KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, const Node& node, std::uint32_t index,
                                                   float t0, float t1) {
     const int axis = node.axis();
-    const TInterval t = widen_split_distance(ray.distance_to_plane(axis, node.split()));
+    const TInterval t = split_distance(ray, axis, node.split());
     return cross_widened(ray, axis, t, index + 1, node.right_child(), t0, t1);
 }
 
@@ -62,11 +76,9 @@ KDTRAV_INLINE constexpr SplitCrossing cross_split(const RayPrecomputed& ray, con
 KDTRAV_INLINE constexpr TInterval clip_to_box(const RayPrecomputed& ray, const Box& box, float tmin, float tmax) {
     TInterval r{tmin, tmax};
     for (int a = 0; a < 3; ++a) {
-        const float to_lo = ray.distance_to_plane(a, box.lo[a]);
-        const float to_hi = ray.distance_to_plane(a, box.hi[a]);
         const bool negative = ray.dir_negative[a];
-        const float entry = widen_split_distance(negative ? to_hi : to_lo).lo;
-        const float exit = widen_split_distance(negative ? to_lo : to_hi).hi;
+        const float entry = split_distance(ray, a, negative ? box.hi[a] : box.lo[a]).lo;
+        const float exit = split_distance(ray, a, negative ? box.lo[a] : box.hi[a]).hi;
         if (entry > r.lo) r.lo = entry;  // a NaN bound constrains nothing
         if (exit < r.hi) r.hi = exit;
     }

@@ -44,7 +44,7 @@ struct SlotDistances {
     explicit constexpr SlotDistances(const RayPrecomputed&) {}
     constexpr void enter(const RayPrecomputed&, const TreeletBlock&) {}
     KDTRAV_INLINE constexpr TInterval of(const RayPrecomputed& pre, const TreeletBlock& b, std::uint32_t slot) const {
-        return widen_split_distance(pre.distance_to_plane(static_cast<int>(b.code(slot)), b.split[slot]));
+        return split_distance(pre, static_cast<int>(b.code(slot)), b.split[slot]);
     }
 };
 #endif
