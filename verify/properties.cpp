@@ -85,23 +85,24 @@ std::string Tally::summary() const {
 // The tree as the oracle sees it.
 
 TreeContext::TreeContext(std::span<const Triangle> triangles, const TreeView& tree)
-    : triangles_(triangles), tree_(tree), sorted_refs_(tree.nodes.size()), candidates_(triangles) {
+    : triangles_(triangles),
+      tree_(tree),
+      sorted_refs_(tree.references.begin(), tree.references.end()),
+      candidates_(triangles) {
     for (const testkit::NodeCell& c : testkit::node_cells(tree)) cells_.push_back(c.cell);
-    for (std::uint32_t i = 0; i < tree.nodes.size(); ++i) {
-        const Node& n = tree.nodes[i];
-        if (!n.is_leaf()) continue;
-        auto& refs = sorted_refs_[i];
-        refs.assign(tree.references.begin() + n.first_reference(),
-                    tree.references.begin() + n.first_reference() + n.reference_count());
-        std::sort(refs.begin(), refs.end());
-    }
+    for (const Node& n : tree.nodes)
+        if (n.is_leaf())
+            std::sort(sorted_refs_.begin() + n.first_reference(),
+                      sorted_refs_.begin() + n.first_reference() + n.reference_count());
 }
 
 TreeContext::~TreeContext() = default;
 
 bool TreeContext::references(std::uint32_t leaf, std::uint32_t prim) const {
-    const auto& refs = sorted_refs_[leaf];
-    return std::binary_search(refs.begin(), refs.end(), prim);
+    const Node& n = tree_.nodes[leaf];
+    if (!n.is_leaf()) return false;
+    const auto first = sorted_refs_.begin() + n.first_reference();
+    return std::binary_search(first, first + n.reference_count(), prim);
 }
 
 void TreeContext::check_references(Tally& tally) const {
@@ -296,11 +297,12 @@ struct RayContext::Verdicts {
     std::vector<RunRecord> clean;
 };
 
-RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside)
+RayContext::RayContext(const TreeContext& tree, const Ray& ray, bool from_inside, std::size_t runs)
     : tree_(tree),
       ray_(ray),
       well_formed_(is_well_formed(ray)),
       from_inside_(from_inside),
+      runs_(runs),
       memo_(std::make_unique<Memo>(tree, ray)),
       verdicts_(std::make_unique<Verdicts>()) {
     // Brute force: the same float test and tie-break as every variant's intersector, on
@@ -600,7 +602,7 @@ void check_run(const TreeContext& tree, const RayContext& ray, const VariantRun&
     Tally verdict;
     Judge{tree, ray, ray.memo(), run, mask, verdict}.answers();
     tally.add(verdict);
-    if (verdict.ok()) clean.emplace_back(run, mask, std::move(verdict));
+    if (verdict.ok() && ray.keeps_verdicts()) clean.emplace_back(run, mask, std::move(verdict));
 }
 
 void report_prepare_failure(const std::string& variant, Status status, Tally& tally) {

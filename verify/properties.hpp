@@ -172,6 +172,9 @@ template <class V, Query Q>
 QueryRecord run_query(const typename V::Data& data, std::span<const Triangle> triangles, std::uint64_t max_steps,
                       std::uint64_t max_tests, const Ray& ray) {
     QueryRecord record;
+    // Room for a typical walk, so that recording does not grow them step by step.
+    record.leaves.reserve(16);
+    record.tested.runs.reserve(16);
     RecordingObserver observer(record, guard_steps(max_steps), max_tests);
     try {
         record.hit = kdtrav::trace<V, Q>(data, triangles, ray, observer);
@@ -225,7 +228,7 @@ private:
     std::span<const Triangle> triangles_;
     TreeView tree_;
     std::vector<Box> cells_;
-    std::vector<std::vector<std::uint32_t>> sorted_refs_;  // by node index (leaves only)
+    std::vector<std::uint32_t> sorted_refs_;  // the tree's references, each leaf's range sorted
     CandidateSet candidates_;
 };
 
@@ -235,7 +238,10 @@ private:
 // the segment up to a given t_stop touches).
 class RayContext {
 public:
-    RayContext(const TreeContext& tree, const Ray& ray, bool from_inside_closed_mesh = false);
+    // `runs`: how many variants' runs will be judged on it; a single run's verdict is not
+    // kept (check_run), since no other run can reuse it.
+    RayContext(const TreeContext& tree, const Ray& ray, bool from_inside_closed_mesh = false,
+               std::size_t runs = std::numeric_limits<std::size_t>::max());
     ~RayContext();
     RayContext(const RayContext&) = delete;
     RayContext& operator=(const RayContext&) = delete;
@@ -244,6 +250,7 @@ public:
     const Hit& brute_closest() const { return brute_closest_; }
     bool well_formed() const { return well_formed_; }
     bool from_inside() const { return from_inside_; }
+    bool keeps_verdicts() const { return runs_ > 1; }
 
     struct Memo;  // oracle values, defined in properties.cpp
     Memo& memo() const { return *memo_; }
@@ -254,6 +261,7 @@ private:
     const TreeContext& tree_;
     Ray ray_;
     bool well_formed_, from_inside_;
+    std::size_t runs_;
     Hit brute_closest_;
     std::unique_ptr<Memo> memo_;
     std::unique_ptr<Verdicts> verdicts_;
@@ -338,7 +346,7 @@ public:
     // Every selected variant of the list on one ray.
     void check_ray(const Ray& ray, Tally& tally, PropertyMask mask = {}, bool from_inside = false) const {
         if (!built_ok_) return;
-        const RayContext context(*tree_, ray, from_inside);
+        const RayContext context(*tree_, ray, from_inside, selected_count());
         std::size_t i = 0;
         std::apply([&](const auto&... p) { ((selected_[i++] ? check_one(p, context, mask, tally) : void()), ...); },
                    prepared_->prepared);
@@ -348,7 +356,7 @@ public:
     void check_ray_each(const Ray& ray, std::span<Tally> per_variant, PropertyMask mask = {},
                         bool from_inside = false) const {
         if (!built_ok_) return;
-        const RayContext context(*tree_, ray, from_inside);
+        const RayContext context(*tree_, ray, from_inside, selected_count());
         std::size_t i = 0, k = 0;
         std::apply(
             [&](const auto&... p) { ((selected_[i++] ? check_one(p, context, mask, per_variant[k++]) : void()), ...); },
@@ -377,6 +385,9 @@ public:
     }
 
 private:
+    std::size_t selected_count() const {
+        return static_cast<std::size_t>(std::count(selected_.begin(), selected_.end(), true));
+    }
     void adopt_tree() {
         static_assert(List::size > 0);
         // A builder bug (or a tree from elsewhere) must be reported, not crash the oracle:
