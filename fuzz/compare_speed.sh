@@ -6,6 +6,10 @@
 # both at once so that they share the machine alike. Each is one process (one core at
 # most). Prints, per build, the executions, wall and CPU seconds, and executions per
 # wall second and per CPU second (the machine is shared: compare the two, not runs).
+# A build in an OUT directory of fuzz/build.sh (or `cmake --install BUILD --component
+# fuzzers`) runs as OSS-Fuzz and ClusterFuzzLite run it: the [libfuzzer] options of its
+# BINARY.options become flags, from the binary's directory (dict = NAME.dict is found
+# there); the flags below come after them. A bare binary runs with these flags alone.
 #
 #   fuzz/compare_speed.sh BEFORE AFTER CORPUS [SECONDS [DICT]]
 set -euo pipefail
@@ -21,12 +25,21 @@ trap 'rm -rf "$work"' EXIT
 # name mode executions wall user sys -> one table row
 row() { awk -v n="$1" -v m="$2" -v e="$3" -v w="$4" -v u="$5" -v s="$6" \
   'BEGIN { printf "%-8s %-7s %9d %8.1f %8.1f %10.0f %10.0f\n", n, m, e, w, u + s, e / w, e / (u + s) }'; }
+# The flags of BINARY.options, one per line (fuzz/check_build.sh reads them alike).
+options() { [[ -f "$1.options" ]] && sed -n 's/^[[:space:]]*\([a-z_]*\)[[:space:]]*=[[:space:]]*\(.*\)$/-\1=\2/p' "$1.options"; true; }
 run() {  # name binary log args...
   local name="$1" bin="$2" log="$3"
   shift 3
-  /usr/bin/time -f "%e %U %S" -o "$log.time" "$bin" -rss_limit_mb=4096 "$@" >"$log" 2>&1
+  local flags
+  mapfile -t flags < <(options "$bin")
+  (cd "$(dirname "$bin")" &&
+    /usr/bin/time -f "%e %U %S" -o "$log.time" "$bin" "${flags[@]}" -rss_limit_mb=4096 "$@" >"$log" 2>&1)
 }
 echo "corpus $corpus: $(ls "$corpus" | wc -l) inputs; live campaign ${seconds}s; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+for name in before after; do
+  bin=$before && [[ $name == after ]] && bin=$after
+  echo "$name: $bin $(options "$bin" | tr '\n' ' ')"
+done
 printf "%-8s %-7s %9s %8s %8s %10s %10s\n" build mode execs wall_s cpu_s exec/s exec/cpu_s
 for name in before after; do
   bin=$before && [[ $name == after ]] && bin=$after
