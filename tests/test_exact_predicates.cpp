@@ -448,5 +448,34 @@ TEST(TriangleTest, DecisionIsExact) {
     EXPECT_GT(hits, total / 4);
 }
 
+// A certified crossing's t from the sheared values is a mean of the z coordinates whose
+// weights are only as good as the filter's bound: within it, a triangle reaching from
+// behind the origin to ahead of it (z of both signs, |z| = 2^149 with d = 2^-149) can
+// give an infinite t for a crossing at t = 2^125. Weights moved by one bound here, as the
+// proof allows, must still give the exact crossing (sheared_hit's far_crossing).
+TEST(TriangleTest, ShearedTWithinTheBoundIsRecomputed) {
+    const Triangle tri{{1.0f, 0x1p-10f, 1.0f}, {-1.0f, 0x1p-10f, -1.0f}, {-1.0f, -0x1p-9f, -0x1.fffffap-1f}};
+    const Ray ray{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0x1p-149f}, 0.0f, std::numeric_limits<float>::infinity()};
+    const TrianglePrecomputed p(ray);
+    const auto shear = [&](Vec3 v) { return detail::shear(v, p.org, p.kx, p.ky, p.kz, p.sx, p.sy); };
+    const detail::ShearedVertex a = shear(tri.v0), b = shear(tri.v1), c = shear(tri.v2);
+    ASSERT_TRUE(detail::filtered_side<ProvenEdgeFilter>(c, b).certain);
+    const Q w0 = exact_E(ray.org, ray.dir, tri.v1, tri.v2), w1 = exact_E(ray.org, ray.dir, tri.v2, tri.v0),
+            w2 = exact_E(ray.org, ray.dir, tri.v0, tri.v1);
+    const Q exact_t = (w0 * q(tri.v0[2]) + w1 * q(tri.v1[2]) + w2 * q(tri.v2[2])) / ((w0 + w1 + w2) * q(ray.dir[2]));
+    ASSERT_LT(exact_t, Q(std::ldexp(1.0, 126)));
+    detail::ShearedValues x = detail::sheared_values(a, b, c);
+    const double bound = double(ProvenEdgeFilter::first_order) * double(c.size * b.scale + b.size * c.scale);
+    const double more = x.u > 0.0 ? bound : -bound;  // more weight on a, the vertex ahead
+    x.u += more;
+    x.sum += more;
+    const double sz = std::ldexp(1.0, 149);
+    const double moved_t = (x.u * sz * a.z + x.v * sz * b.z + x.w * sz * c.z) / x.sum;
+    ASSERT_GT(std::abs(moved_t), std::ldexp(1.0, 128)) << "the moved weights no longer make the sheared t overflow";
+    const TriangleHit h = detail::sheared_hit(p, tri, a, b, c, x, ray.tmin, ray.tmax);
+    ASSERT_TRUE(h.hit);
+    EXPECT_LE(abs(q(h.t) - exact_t), exact_t / Q(1 << 23));
+}
+
 }  // namespace
 }  // namespace kdtrav

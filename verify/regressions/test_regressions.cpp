@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "oracle/oracle.hpp"
 #include "properties.hpp"
 #include "scenes.hpp"
 #include "testkit/broken_variants.hpp"
@@ -133,6 +134,21 @@ TEST(Regression, WatertightTinyDirection) {  // unit box, direction 2^-110 along
 TEST(Regression, WatertightLargeBoxSmallDirection) {  // coordinates 2^31, direction 2^-40
     const float s = 0x1p31f;
     expect_watertight(closed_box({-s, -s, -s}, {s, s, s}), Ray{{0, 0, 0}, {0x1p-40f, 0, 0x1p-40f}, 0.0f, kInf});
+}
+
+// Found by fuzz_differential (EX: a false miss on the exact path). The origin is 2^85.9
+// out along x, the direction 2^-110 on every axis, and the triangle reaches x = 2^100: the
+// line crosses it at t = 2^110.8, 1.77 along x from the origin. The exact path's
+// t = Σ E_i·(v_i − o)_kz / (Σ E_i·d_kz) cancelled by about 2^99 in its numerator and came
+// out infinite. Its numerator is now the exact volume when that many bits cancel.
+TEST(Regression, CancellingNumeratorOfExactT) {
+    const Triangle tri{{0x1p+100f, -0x1.4p+0f, 0x1p-2f}, {1.0f, -0x1p-2f, -0x1.8p+0f}, {0x1.cp+0f, 1.0f, 0x1.4p+0f}};
+    const Ray ray{{0x1.d4d4d4p+85f, -1.0f, -1.0f}, {0x1p-110f, 0x1p-110f, 0x1p-110f}, 0.0f, kInf};
+    EXPECT_EQ(decision_problem(tri, ray, line_hit(tri, ray)), "");
+    const TriangleHit h = intersect(TrianglePrecomputed(ray), tri, ray.tmin, ray.tmax);
+    ASSERT_TRUE(h.hit);
+    const oracle::Rational t = *oracle::line_crossing(ray.org, ray.dir, tri);
+    EXPECT_LE(abs(oracle::exact(h.t) - t), t * oracle::Rational(0x1p-24)) << oracle::to_string(h.t);
 }
 
 // Found by mutation testing (verify/mutants.tsv: sweep-at-plane). The sweep splits one ulp

@@ -13,6 +13,7 @@
 // triangle's plane or the triangle has zero area: a miss (the neighbours that are not
 // coplanar with the ray report the contact).
 #pragma once
+#include <bit>
 #include <cstdint>
 #include <limits>
 
@@ -96,21 +97,10 @@ KDTRAV_INLINE constexpr ShearedValues sheared_values(const ShearedVertex& a, con
     return {u, v, w, u + v + w};
 }
 
-// t, u, v of a crossing from its sheared values: the watertight test's formulas, in
-// double, with the sheared z coordinates sz·A_kz (exact in double too). When the filter
-// certified all three values they are nonzero and of one sign (robustness.md section 7).
-KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, const ShearedVertex& a,
-                                                const ShearedVertex& b, const ShearedVertex& c, const ShearedValues& x,
-                                                float tmin, float tmax) {
-    // sz = fl(1 / d_kz) is infinite for |d_kz| < 2^-128, where the crossing can still be
-    // at a float t: the reciprocal in double then (1/d is below 2^150 there).
-    const double sz = abs(p.sz) != std::numeric_limits<float>::infinity() ? static_cast<double>(p.sz)
-                                                                          : 1.0 / static_cast<double>(p.dir[p.kz]);
-    const double az = sz * static_cast<double>(a.z), bz = sz * static_cast<double>(b.z),
-                 cz = sz * static_cast<double>(c.z);
-    const double inv_det = 1.0 / x.sum;
-    return hit_at(static_cast<float>((x.u * az + x.v * bz + x.w * cz) * inv_det), static_cast<float>(x.v * inv_det),
-                  static_cast<float>(x.w * inv_det), tmin, tmax, false);
+// The biased binary exponent of a double (0 for zero and subnormals): integer work,
+// where comparing magnitudes in double would be soft-float calls on a Cortex-M4F.
+KDTRAV_INLINE constexpr int binary_exponent(double x) {
+    return static_cast<int>((std::bit_cast<std::uint64_t>(x) >> 52) & 0x7FFu);
 }
 
 // An edge on the exact path: its sign and, once known, a double estimate of its exact
@@ -129,7 +119,12 @@ struct EdgeValue {
 //     at vertices are common in tests and scans of axis-aligned scenes; this spares them
 //     the third edge's estimate and most of the software double on a Cortex-M4F.
 //   - Otherwise t = Σ E_i·(v_i − o)_kz / (Σ E_i · d_kz), with no cancellation in Σ E_i, from
-//     the estimates (the edges without one get theirs from exact_side here).
+//     the estimates (the edges without one get theirs from exact_side here). The
+//     numerator can cancel: a triangle reaching far beyond the crossing along kz, seen
+//     from a far origin, has terms 2^100 times its value, and its t came out garbage or
+//     infinite (a false miss). When more than 22 bits cancel, the numerator is the exact
+//     volume det(v0 − o, v1 − o, v2 − o) = (v0 − o) · n = −t · Σ E_i instead (with these
+//     orientations Σ E_i = −d · n, n = (v1 − v0) × (v2 − v0)).
 KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, const Vec3 (&v)[3], EdgeValue (&e)[3],
                                                 float tmin, float tmax, bool exact_path) {
     const int zeros = (e[0].sign == 0) + (e[1].sign == 0) + (e[2].sign == 0);
@@ -140,17 +135,59 @@ KDTRAV_COLD constexpr TriangleHit estimated_hit(const TrianglePrecomputed& p, co
         return hit_at(static_cast<float>(t), j == 1 ? 1.0f : 0.0f, j == 2 ? 1.0f : 0.0f, tmin, tmax, exact_path);
     }
     double num = 0.0, det = 0.0;
+    int top = 0;  // the largest binary exponent of a term of num
     for (int i = 0; i < 3; ++i) {
         if (!e[i].estimated) {
             e[i].estimate = exact_side(p.org, p.dir, v[i == 0 ? 2 : i - 1], v[i == 2 ? 0 : i + 1]).estimate;
             exact_path = true;
         }
-        num += e[i].estimate * (static_cast<double>(v[i][p.kz]) - org_k);
+        const double term = e[i].estimate * (static_cast<double>(v[i][p.kz]) - org_k);
+        num += term;
+        if (const int e = binary_exponent(term); e > top) top = e;
         det += e[i].estimate;
     }
     const double inv_det = 1.0 / det;
-    return hit_at(static_cast<float>(num * inv_det / dir_k), static_cast<float>(e[1].estimate * inv_det),
+    // num is within 3·2^-49 of its largest term: 22 bits cancelled leave t within 2^-24.
+    const double t =
+        top - binary_exponent(num) <= 22 ? num * inv_det / dir_k : -exact_volume(p.org, v[0], v[1], v[2]) * inv_det;
+    return hit_at(static_cast<float>(t), static_cast<float>(e[1].estimate * inv_det),
                   static_cast<float>(e[2].estimate * inv_det), tmin, tmax, exact_path);
+}
+
+KDTRAV_INLINE constexpr bool all_beyond(double a, double b, double c, double m) {
+    return (a >= m && b >= m && c >= m) || (a <= -m && b <= -m && c <= -m);
+}
+
+// A certified crossing whose sheared t came out beyond 2^126 (sheared_hit): t, u, v from
+// the exact values of its edges, all nonzero and of one sign.
+KDTRAV_COLD constexpr TriangleHit far_crossing(const TrianglePrecomputed& p, const Triangle& tri, float tmin,
+                                               float tmax) {
+    const Vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+    EdgeValue e[3] = {{0.0, 1, false}, {0.0, 1, false}, {0.0, 1, false}};
+    return estimated_hit(p, v, e, tmin, tmax, true);
+}
+
+// t, u, v of a crossing from its sheared values: the watertight test's formulas, in
+// double, with the sheared z coordinates sz·A_kz (exact in double too). When the filter
+// certified all three values they are nonzero and of one sign (robustness.md section 7).
+// Their t is a mean of the z coordinates with weights of one sign, but weights only as
+// good as the filter's bound allows: a triangle that reaches from near the origin to far
+// along the ray can give a t beyond 2^126 (infinite: a false miss) for a crossing near
+// the origin. Such a t is computed again from the exact values (far_crossing), unless
+// every z is beyond 2^127 on one side, which puts the exact t there too.
+KDTRAV_INLINE constexpr TriangleHit sheared_hit(const TrianglePrecomputed& p, const Triangle& tri,
+                                                const ShearedVertex& a, const ShearedVertex& b, const ShearedVertex& c,
+                                                const ShearedValues& x, float tmin, float tmax) {
+    // sz = fl(1 / d_kz) is infinite for |d_kz| < 2^-128, where the crossing can still be
+    // at a float t: the reciprocal in double then (1/d is below 2^150 there).
+    const double sz = abs(p.sz) != std::numeric_limits<float>::infinity() ? static_cast<double>(p.sz)
+                                                                          : 1.0 / static_cast<double>(p.dir[p.kz]);
+    const double az = sz * static_cast<double>(a.z), bz = sz * static_cast<double>(b.z),
+                 cz = sz * static_cast<double>(c.z);
+    const double inv_det = 1.0 / x.sum;
+    const float t = static_cast<float>((x.u * az + x.v * bz + x.w * cz) * inv_det);
+    if (!(abs(t) < 0x1p126f) && !all_beyond(az, bz, cz, 0x1p127)) return far_crossing(p, tri, tmin, tmax);
+    return hit_at(t, static_cast<float>(x.v * inv_det), static_cast<float>(x.w * inv_det), tmin, tmax, false);
 }
 
 // Some edge is uncertain after the float filter. Its sign comes from the zero
@@ -226,7 +263,7 @@ KDTRAV_INLINE constexpr TriangleHit intersect(const TrianglePrecomputed& p, cons
         const detail::FilteredSide side[3] = {su, sv, sw};
         return detail::intersect_uncertain(p, tri, side, tmin, tmax);
     }
-    return detail::sheared_hit(p, a, b, c, detail::sheared_values(a, b, c), tmin, tmax);
+    return detail::sheared_hit(p, tri, a, b, c, detail::sheared_values(a, b, c), tmin, tmax);
 }
 
 // One primitive's test for a closest- or any-hit query: tri (primitive prim) on
