@@ -93,4 +93,28 @@ KDTRAV_INLINE std::uint32_t beyond_simd(const float* a, const float* b) {
     return bits(exceeds(L::load(a), L::load(b)));
 }
 
+// clip_to_box's step on one axis (detail/split_crossing.hpp) for lanes [0, L::kWidth):
+// the distances to the plane each lane enters the box by and to the one it leaves by
+// (distance_to_plane's product, its division where that is NaN), widened as split
+// distances, clip each lane's [lo, hi] (a NaN bound constrains nothing).
+template <class L>
+KDTRAV_INLINE void clip_axis_simd(const float* entry_plane, const float* exit_plane, const float* org,
+                                  const float* inv_dir, const float* divisor, float* lo, float* hi) {
+    using F = typename L::Float;
+    const F o = L::load(org), r = L::load(inv_dir);
+    const auto distance = [&](const float* plane) {
+        const F x = L::load(plane) - o;
+        F t = x * r;
+        const auto nan = is_nan(t);
+        if (bits(nan) != 0) [[unlikely]]
+            t = select(nan, x / L::load(divisor), t);
+        return finite_or_max(t);
+    };
+    const F c0 = distance(entry_plane), c1 = distance(exit_plane);
+    const F entry = (c0 - abs(c0) * F(kSplitDistance.rel)) - F(kSplitDistance.abs);
+    const F exit = (c1 + abs(c1) * F(kSplitDistance.rel)) + F(kSplitDistance.abs);
+    store(lo, max_of(entry, L::load(lo)));  // entry > lo ? entry : lo
+    store(hi, min_of(exit, L::load(hi)));   // exit < hi ? exit : hi
+}
+
 }  // namespace kdtrav::detail

@@ -226,6 +226,18 @@ KDTRAV_INLINE constexpr LaneMask lanes_beyond(const float (&a)[Lanes], const flo
     return m;
 }
 
+// dst = src, lane by lane: on Simd's lanes as the classification loads them, so that a
+// wide load of the copy forwards from stores of its own width.
+template <class Simd, std::uint32_t Lanes>
+KDTRAV_INLINE constexpr void copy_lanes(float (&dst)[Lanes], const float (&src)[Lanes]) {
+    using L = CrossingLanes<Simd, Lanes>;
+    if constexpr (SimdLanes<L>) {
+        for (std::uint32_t k = 0; k < Lanes; k += L::kWidth) store(dst + k, L::load(src + k));
+    } else {
+        for (std::uint32_t i = 0; i < Lanes; ++i) dst[i] = src[i];
+    }
+}
+
 // The portable classification, any number of lanes.
 template <std::uint32_t Lanes>
 KDTRAV_INLINE constexpr PacketCrossing<Lanes> cross_split_portable(const PacketRays<Lanes>& rays, const Node& node,
@@ -737,19 +749,17 @@ KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, con
                     }
                 if (near == 0) {
                     index = far_child;
-                    for (std::uint32_t i = 0; i < Lanes; ++i) t.t0[i] = c.far_t0[i];
+                    copy_lanes<Simd>(t.t0, c.far_t0);
                     active = far;
                 } else {
                     if (far != 0) {
                         Entry e{far_child, far, {}, {}};
-                        for (std::uint32_t i = 0; i < Lanes; ++i) {
-                            e.t.t0[i] = c.far_t0[i];
-                            e.t.t1[i] = t.t1[i];
-                        }
+                        copy_lanes<Simd>(e.t.t0, c.far_t0);
+                        copy_lanes<Simd>(e.t.t1, t.t1);
                         push(e);
                     }
                     index = near_child;
-                    for (std::uint32_t i = 0; i < Lanes; ++i) t.t1[i] = c.near_t1[i];
+                    copy_lanes<Simd>(t.t1, c.near_t1);
                     active = near;
                 }
             }
@@ -773,7 +783,8 @@ KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, con
             const LaneMask m = e.lanes & live & ~lanes_beyond<Simd>(e.t.t0, best_t);
             if ((m & needed) != 0) {
                 index = e.node;
-                t = e.t;
+                copy_lanes<Simd>(t.t0, e.t.t0);
+                copy_lanes<Simd>(t.t1, e.t.t1);
                 active = m;
                 if constexpr (omni)
                     if ((e.deferral.reversed & m) != 0) defer_sibling<Simd>(tree, rays, e, m, t, push);
@@ -781,6 +792,33 @@ KDTRAV_NOINLINE KDTRAV_PACKET_FLATTEN void walk_packet(const TreeView& tree, con
             }
         }
     }
+}
+
+// root_interval for every lane on lanes L (root_interval, clip_to_box: clip_axis_simd gives
+// the same floats): each lane's [tmin, tmax] clipped to the tree's box; {1, 0} (empty)
+// for a malformed ray or an empty tree.
+template <class L, std::uint32_t Lanes>
+KDTRAV_INLINE void root_intervals(const TreeView& tree, std::span<const Ray, Lanes> rays, const PacketRays<Lanes>& soa,
+                                  LaneIntervals<Lanes>& root) {
+    float entry_plane[3][Lanes], exit_plane[3][Lanes];
+    for (std::uint32_t i = 0; i < Lanes; ++i) {
+        root.t0[i] = rays[i].tmin;
+        root.t1[i] = rays[i].tmax;
+        for (int a = 0; a < 3; ++a) {
+            const bool negative = soa.negative[a][i] != 0;
+            entry_plane[a][i] = negative ? tree.bounds.hi[a] : tree.bounds.lo[a];
+            exit_plane[a][i] = negative ? tree.bounds.lo[a] : tree.bounds.hi[a];
+        }
+    }
+    for (int a = 0; a < 3; ++a)
+        for (std::uint32_t k = 0; k < Lanes; k += L::kWidth)
+            clip_axis_simd<L>(entry_plane[a] + k, exit_plane[a] + k, soa.org[a] + k, soa.inv_dir[a] + k,
+                              soa.divisor[a] + k, root.t0 + k, root.t1 + k);
+    for (std::uint32_t i = 0; i < Lanes; ++i)
+        if (tree.empty() || !is_well_formed(rays[i])) {
+            root.t0[i] = 1.0f;
+            root.t1[i] = 0.0f;
+        }
 }
 
 // The sign bits of a direction, as an octant number 0..7.
@@ -928,16 +966,21 @@ void trace_lanes(const TreeView& tree, std::span<const Ray, Lanes> rays, const I
     PacketRays<Lanes> soa;
     LaneIntervals<Lanes> root;
     std::uint32_t octants[Lanes];
-    LaneMask pending = 0;
+    constexpr bool simd_root = SimdLanes<CrossingLanes<Simd, Lanes>>;
     for (std::uint32_t i = 0; i < Lanes; ++i) {
         const RayPrecomputed pre(rays[i]);
         soa.set(i, pre);
-        const TInterval r = root_interval(tree, pre, rays[i]);
-        root.t0[i] = r.lo;
-        root.t1[i] = r.hi;
         octants[i] = Walk == PacketWalk::omnidirectional ? 0u : octant(pre);  // omnidirectional: one group
-        if (r.lo <= r.hi) pending |= LaneMask{1} << i;
+        if constexpr (!simd_root) {
+            const TInterval r = root_interval(tree, pre, rays[i]);
+            root.t0[i] = r.lo;
+            root.t1[i] = r.hi;
+        }
     }
+    if constexpr (simd_root) root_intervals<CrossingLanes<Simd, Lanes>, Lanes>(tree, rays, soa, root);
+    LaneMask pending = 0;
+    for (std::uint32_t i = 0; i < Lanes; ++i)
+        if (root.t0[i] <= root.t1[i]) pending |= LaneMask{1} << i;
     while ((pending & wanted) != 0) {
         const std::uint32_t first = static_cast<std::uint32_t>(std::countr_zero(pending & wanted));
         LaneMask group = 0;
