@@ -267,9 +267,10 @@ KDTRAV_COLD constexpr ExactSide exact_side(const Vec3& o, const Vec3& d, const V
 
 // The exact volume det(a − o, b − o, c − o) = (a − o) · ((b − o) × (c − o)), rounded to
 // double (relative error below 2^-51): the numerator of a crossing's t when the double
-// formula from the edge values cancels (estimated_hit). The 6 terms of one determinant
-// when every difference is exact in float; otherwise, by multilinearity, the 24 terms of
-// det(a, b, c) − det(o, b, c) − det(a, o, c) − det(a, b, o), which need no difference.
+// formula from the edge values cancels (estimated_hit). By multilinearity it is
+// det(a, b, c) − det(o, b, c) − det(a, o, c) − det(a, b, o), 24 products of three floats
+// that need no difference. (Only far origins and huge triangles get here, where the
+// differences are rarely exact: one form keeps the code small on a Cortex-M4F.)
 KDTRAV_COLD constexpr double exact_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c) {
     FixedSum sum;
     const auto add_det = [&](const Vec3& p, const Vec3& q, const Vec3& r, float sign) {
@@ -279,18 +280,10 @@ KDTRAV_COLD constexpr double exact_volume(const Vec3& o, const Vec3& a, const Ve
             sum.add(-sign * p[x], q[z], r[y]);
         }
     };
-    bool exact_differences = true;
-    for (int i = 0; i < 3; ++i)
-        exact_differences = exact_differences && difference_is_exact(a[i], o[i]) && difference_is_exact(b[i], o[i]) &&
-                            difference_is_exact(c[i], o[i]);
-    if (exact_differences) {
-        add_det(a - o, b - o, c - o, 1.0f);
-    } else {
-        add_det(a, b, c, 1.0f);
-        add_det(o, b, c, -1.0f);
-        add_det(a, o, c, -1.0f);
-        add_det(a, b, o, -1.0f);
-    }
+    add_det(a, b, c, 1.0f);
+    add_det(o, b, c, -1.0f);
+    add_det(a, o, c, -1.0f);
+    add_det(a, b, o, -1.0f);
     return sum.estimate();
 }
 

@@ -39,7 +39,7 @@ KDTRAV_INLINE constexpr FloatParts float_parts(float x) {
 class FixedSum {
 public:
     static constexpr int kWords = 27;
-    static constexpr int kMaxTerms = 64;  // the magnitude bound above; callers add at most 18
+    static constexpr int kMaxTerms = 64;  // the magnitude bound above; callers add at most 24
     static constexpr int kLowestExponent = -447;
 
     // Adds f·g·h (finite floats; a zero factor adds nothing).
